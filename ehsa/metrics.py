@@ -22,11 +22,14 @@ paper's methodology.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
+import numba
 import numpy as np
+import scipy.fft
 
 from ehsa._validation import require_choice, require_positive
 
@@ -177,16 +180,48 @@ def weighted_acceleration(acceleration: Any, fs: float, weighting: str = "k") ->
     """
     a = _as_series("acceleration", acceleration, min_size=2)
     fs = require_positive("fs", fs)
-    freqs = np.fft.rfftfreq(a.size, d=1.0 / fs)
-    spectrum = np.fft.rfft(a) * _weighting_response(weighting, freqs)
-    return np.fft.irfft(spectrum, n=a.size)
+    spectrum = scipy.fft.rfft(a) * _weighting_at_bins(weighting, a.size, fs)
+    return scipy.fft.irfft(spectrum, n=a.size)
+
+
+@functools.lru_cache(maxsize=8)
+def _weighting_at_bins(weighting: str, n: int, fs: float) -> np.ndarray:
+    """The weighting at the real-FFT bins of an ``n``-sample record (read-only, cached).
+
+    Cached because the records of a sweep share a few lengths, and W_k at
+    ~10^6 bins costs as much as an FFT.
+    """
+    w = _weighting_response(weighting, scipy.fft.rfftfreq(n, d=1.0 / fs))
+    w.setflags(write=False)
+    return w
+
+
+@functools.lru_cache(maxsize=8)
+def _energy_weights(weighting: str, n: int, fs: float) -> np.ndarray:
+    """``g`` with ``sum_t a_w(t)^2 = sum_k g_k |A_k|^2 / n`` for the half spectrum ``A = rfft(a)`` (read-only).
+
+    :func:`weighted_acceleration` is ``irfft(A W, n)``. By Parseval its energy
+    counts each bin strictly between DC and Nyquist twice (with its mirror
+    image) and the DC bin and, for an even ``n``, the Nyquist bin once, of
+    which ``irfft`` keeps the real part only: ``A_k`` is real there for a
+    real record, so those bins give ``Re(W_k)^2 A_k^2``.
+    """
+    w = _weighting_at_bins(weighting, n, fs)
+    g = 2.0 * (w.real**2 + w.imag**2)
+    g[0] = w[0].real ** 2
+    if n % 2 == 0:
+        g[-1] = w[-1].real ** 2
+    g.setflags(write=False)
+    return g
 
 
 def weighted_rms(acceleration: Any, fs: float, weighting: str = "k") -> float:
     """Frequency-weighted r.m.s. acceleration a_w in m/s² (ISO 2631-1 Eq. 1).
 
     ``a_w = sqrt(mean(a_w(t)^2))`` over the whole record, with the weighting
-    applied as in :func:`weighted_acceleration`.
+    applied as in :func:`weighted_acceleration`; evaluated from the weighted
+    spectrum by Parseval's theorem (one FFT instead of a forward and an
+    inverse one; equal to ``rms(weighted_acceleration(...))`` to rounding).
 
     Examples
     --------
@@ -196,7 +231,74 @@ def weighted_rms(acceleration: Any, fs: float, weighting: str = "k") -> float:
     >>> round(weighted_rms(np.sin(2 * np.pi * 4 * t), 256), 4)
     0.6839
     """
-    return rms(weighted_acceleration(acceleration, fs, weighting))
+    a = _as_series("acceleration", acceleration, min_size=2)
+    fs = require_positive("fs", fs)
+    g = _energy_weights(weighting, a.size, fs)
+    spec = scipy.fft.rfft(a)
+    return math.sqrt(max(float(g @ (spec.real**2 + spec.imag**2)), 0.0)) / a.size
+
+
+def _weighted_rms_many(records: Sequence[Any], fs: float, weighting: str = "k") -> np.ndarray:
+    """:func:`weighted_rms` of each of several records of one length, two records per complex FFT.
+
+    With ``Z = FFT(x + i y)`` the spectra of the real records ``x`` and ``y``
+    are ``X_j = (Z_j + conj Z_-j) / 2`` and ``Y_j = (Z_j - conj Z_-j) / 2i``,
+    so ``|X_j|^2, |Y_j|^2 = (|Z_j|^2 + |Z_-j|^2 +- 2 Re(Z_j Z_-j)) / 4``. A
+    full driving cycle has ``duration * fs + 1`` samples, often a prime
+    number: its FFT is a Bluestein transform, which costs the same for a
+    complex record as for a real one, so a pair of records costs what one
+    does. Each record is centred (W_k(0) = 0: the mean has no weight) and
+    scaled to unit standard deviation before pairing (a constant record
+    gives 0); the pairing's rounding is then of order
+    ``eps * (std / a_w)^2`` relative to each result.
+    """
+    fs = require_positive("fs", fs)
+    recs = [_as_series(f"records[{j}]", r, min_size=2) for j, r in enumerate(records)]
+    if not recs:
+        raise ValueError("records is empty: give at least one record")
+    n = recs[0].size
+    for j, r in enumerate(recs):
+        if r.size != n:
+            raise ValueError(f"records must have one length: records[0] has {n} samples, records[{j}] {r.size}")
+    g = _energy_weights(weighting, n, fs)
+    if g[0] != 0.0:  # pragma: no cover - every weighting of _WEIGHTINGS removes the mean
+        raise ValueError(f"weighting {weighting!r} keeps the mean: records cannot be centred")
+    mean = [float(r.mean()) for r in recs]
+    scale = [float(r.std()) for r in recs]
+    todo = [j for j in range(len(recs)) if scale[j] > 0.0]
+    out = np.zeros(len(recs))
+    for a in range(0, len(todo) - 1, 2):
+        j0, j1 = todo[a], todo[a + 1]
+        z = np.empty(n, dtype=complex)
+        np.subtract(recs[j0], mean[j0], out=z.real)
+        np.multiply(z.real, 1.0 / scale[j0], out=z.real)
+        np.subtract(recs[j1], mean[j1], out=z.imag)
+        np.multiply(z.imag, 1.0 / scale[j1], out=z.imag)
+        z = scipy.fft.fft(z, overwrite_x=True)
+        e0, e1 = _pair_energies(z, g)
+        out[j0] = scale[j0] * math.sqrt(max(e0, 0.0) / 4.0) / n
+        out[j1] = scale[j1] * math.sqrt(max(e1, 0.0) / 4.0) / n
+    if len(todo) % 2:
+        j = todo[-1]
+        spec = scipy.fft.rfft(recs[j])
+        out[j] = math.sqrt(max(float(g @ (spec.real**2 + spec.imag**2)), 0.0)) / n
+    return out
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def _pair_energies(z, g):
+    """``sum_j g_j (|Z_j|^2 + |Z_-j|^2 +- 2 Re(Z_j Z_-j))`` for ``j`` = 0 .. ``g.size - 1`` (see above)."""
+    n = z.size
+    e0 = 0.0
+    e1 = 0.0
+    for j in range(g.size):
+        a = z[j]
+        b = z[(n - j) % n]
+        both = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
+        cross = 2.0 * (a.real * b.real - a.imag * b.imag)
+        e0 += g[j] * (both + cross)
+        e1 += g[j] * (both - cross)
+    return e0, e1
 
 
 def vibration_dose_value(acceleration: Any, fs: float, weighting: str | None = "k") -> float:

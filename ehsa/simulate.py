@@ -204,22 +204,73 @@ class SimulationResult:
             ``harvested``, ``copper_loss``, ``mechanical_loss``, ``cable_loss``,
             ``viscous_loss``, ``dissipated`` (W, means), ``energy_Wh`` (energy
             delivered to the load over the whole run, Wh) and ``Wh_per_km``.
+
+        Notes
+        -----
+        The terms are those of :meth:`power_series`, averaged without forming
+        them: one compiled pass over the states, shared with
+        :meth:`ride_metrics` and :meth:`energy_audit`, sums the products of
+        the outputs they are made of (``energy_Wh`` by the trapezoidal rule).
         """
-        ps = self.power_series()
-        mask = self.moving if moving_only else np.ones(self.time.size, bool)
-        if not mask.any():
+        s = self._one_pass()
+        n = s["n_moving"] if moving_only else self.time.size
+        if n == 0:
             raise ValueError("the vehicle never moves in this run: no moving-time mean exists")
-        terms = ["harvested", "copper_loss", "mechanical_loss", "cable_loss", "viscous_loss", "dissipated"]
+        means = (s["moving"] if moving_only else s["all"]) / n
         dt = 1.0 / self.sample_rate
         km = (self.position[-1] - self.position[0]) / 1000.0
-        rows = []
-        for c in self.corners:
-            row = {t: float(ps[f"{t}_{c}"].to_numpy()[mask].mean()) for t in terms}
-            energy = float(np.trapezoid(ps[f"harvested_{c}"].to_numpy(), dx=dt)) / 3600.0
-            row["energy_Wh"] = energy
-            row["Wh_per_km"] = energy / km if km > 0 else np.nan
-            rows.append(row)
-        return pd.DataFrame(rows, index=pd.Index(self.corners, name="corner"))
+        energy = _trapezoid(s, 0, dt) / 3600.0  # J -> Wh, over the whole run
+        table = {t: means[k] for k, t in enumerate(_POWER_TERMS)}
+        table["energy_Wh"] = energy
+        table["Wh_per_km"] = energy / km if km > 0 else np.full(energy.shape, np.nan)
+        return pd.DataFrame(table, index=pd.Index(self.corners, name="corner"))
+
+    def _one_pass(self) -> dict:
+        """Everything the metric methods need from the outputs, in one compiled pass (:func:`_trajectory_pass`).
+
+        Computed on the first call and kept on the result. Keys: ``all``,
+        ``moving``, ``first``, ``last`` — (6, ncorner) sums over all samples
+        and over the moving ones, and first and last values, of the terms of
+        :data:`_POWER_TERMS` as :meth:`power_series` defines them;
+        ``tire_sq``, ``travel_sq``, ``travel_peak`` — (ncorner,) sums of the
+        squared tyre force and travel about the initial strut deflection and
+        the largest |travel|; ``acc`` — the bounce acceleration (N,),
+        ``acc_sq``, ``acc_peak``; ``n_moving``.
+        """
+        out = self._cache.get(_PASS_KEY)
+        if out is not None:
+            return out
+        m = self.model
+        infos = m.corner_info
+        nc = len(m.corners)
+        ng = 5
+        if any(i["reflected_mass"] != i["ideal_mass"] or i["force_constant"] != i["emf_constant"] or i["cable"]
+               for i in infos):
+            ng = 6
+        if any(i["reflected_mass"] != i["ideal_mass"] for i in infos):
+            ng = 7
+        labels = [f"{q}_{c}" for q in _PASS_OUTPUTS[:ng] for c in m.corners] + ["bounce_acceleration"]
+        idx = [m.output_labels.index(lab) for lab in labels]
+        xp, xi, xv = _sparse_rows(m.C[idx])
+        up, ui, uv = _sparse_rows(m.D[idx])
+        s0 = np.array([self.initial_state_strut(j) for j in range(nc)])
+        x = np.ascontiguousarray(self.states, dtype=float)
+        u = np.ascontiguousarray(self.inputs, dtype=float)
+        weight = self.moving.astype(float)
+        acc = np.empty(self.time.size)
+        sums, peaks, acc_stats = _trajectory_pass(x, u, weight, xp, xi, xv, up, ui, uv, s0, ng, acc)
+        ends = [_trajectory_pass(x[k : k + 1], u[k : k + 1], weight[k : k + 1], xp, xi, xv, up, ui, uv, s0, ng,
+                                 np.empty(1))[0] for k in (0, x.shape[0] - 1)]
+        p = len(_PASS_SUMS) * nc
+        terms = _power_terms_of_products(infos)
+        out = dict(all=terms @ sums[:p], moving=terms @ sums[p : 2 * p], first=terms @ ends[0][:p],
+                   last=terms @ ends[1][:p], tire_sq=sums[2 * p : 2 * p + nc], travel_sq=sums[2 * p + nc :],
+                   travel_peak=peaks, acc=acc, acc_sq=float(acc_stats[0]), acc_peak=float(acc_stats[1]),
+                   n_moving=int(np.count_nonzero(weight)))
+        for key in ("all", "moving", "first", "last"):
+            out[key] = out[key].reshape(len(_POWER_TERMS), nc)
+        self._cache[_PASS_KEY] = out
+        return out
 
     def total_mean_power(self, moving_only: bool = True) -> pd.Series:
         """Sum over corners of :meth:`mean_powers` (the paper's :math:`\\overline{P_{Tave}}`)."""
@@ -237,7 +288,7 @@ class SimulationResult:
             a += -x * self["pitch_acceleration"] + y * self["roll_acceleration"]
         return a
 
-    def ride_metrics(self, seat: tuple[float, float] | None = None) -> pd.Series:
+    def ride_metrics(self, seat: tuple[float, float] | None = None, *, weighted: bool = True) -> pd.Series:
         """Ride-comfort and road-holding metrics of the run.
 
         Parameters
@@ -245,6 +296,12 @@ class SimulationResult:
         seat : (x, y), optional
             Seat position in the body frame, m from the CoG (forward, left).
             Adds ``seat_aw`` etc. for the vertical acceleration there.
+        weighted : bool
+            Include the W_k-weighted metrics (``cog_aw``, ``cog_vdv``, and the
+            seat's). Each needs FFTs of the whole record, most of the cost of
+            this method; :func:`ehsa.sweep.run_batch` leaves them out and
+            computes ``cog_aw`` of many runs at once
+            (``ehsa.metrics._weighted_rms_many``, equal to rounding).
 
         Returns
         -------
@@ -261,29 +318,27 @@ class SimulationResult:
         from . import metrics
 
         fs = self.sample_rate
-        body = [lab for lab in ("bounce_acceleration", "pitch_acceleration", "roll_acceleration")
-                if lab in self.output_labels]
-        self.series(*body, *[f"{q}_{c}" for c in self.corners for q in ("tire_force", "strut_displacement")])
-        series = {"cog": self["bounce_acceleration"]}
-        comfort = ["cog"]
-        if seat is not None:
-            series["seat"] = self.body_acceleration_at(*seat)
-            comfort.append("seat")
-        static = np.asarray(self.model.vehicle.static_tire_load, dtype=float)
-        loads = {}
-        for j, c in enumerate(self.corners):
-            series[f"tire_{c}"] = self[f"tire_force_{c}"]
-            loads[f"tire_{c}"] = float(static[j])
-            series[f"travel_{c}"] = self[f"strut_displacement_{c}"] - self.initial_state_strut(j)
-        out = metrics.ride_metrics(series, fs, comfort=comfort, tire_loads=loads,
-                                   others=[f"travel_{c}" for c in self.corners])
+        s = self._one_pass()
+        n = self.time.size
         res = {}
-        for k, v in out.items():
-            k = k.replace("tire_", "tire_load_ratio_").replace("_dtlr", "") if k.endswith("_dtlr") else k
-            if k.startswith("travel_"):
-                c, stat = k[len("travel_"):].rsplit("_", 1)
-                k = f"travel_{stat}_{c}"
-            res[k] = v
+        if weighted:
+            res["cog_aw"] = metrics.weighted_rms(s["acc"], fs)
+            res["cog_vdv"] = metrics.vibration_dose_value(s["acc"], fs)
+        res["cog_rms"] = float(np.sqrt(s["acc_sq"] / n))
+        res["cog_peak"] = s["acc_peak"]
+        if seat is not None:
+            a = self.body_acceleration_at(*seat)
+            if weighted:
+                res["seat_aw"] = metrics.weighted_rms(a, fs)
+                res["seat_vdv"] = metrics.vibration_dose_value(a, fs)
+            res["seat_rms"] = metrics.rms(a)
+            res["seat_peak"] = metrics.peak(a)
+        static = np.asarray(self.model.vehicle.static_tire_load, dtype=float)
+        for j, c in enumerate(self.corners):
+            res[f"tire_load_ratio_{c}"] = float(np.sqrt(s["tire_sq"][j] / n) / static[j])
+        for j, c in enumerate(self.corners):
+            res[f"travel_rms_{c}"] = float(np.sqrt(s["travel_sq"][j] / n))
+            res[f"travel_peak_{c}"] = float(s["travel_peak"][j])
         for stem in ("tire_load_ratio", "travel_rms", "travel_peak"):
             res[f"{stem}_max"] = max(res[f"{stem}_{c}"] for c in self.corners)
         return pd.Series(res, name="ride_metrics")
@@ -358,11 +413,10 @@ class SimulationResult:
             veh = self.model.vehicle
             p = -veh.sprung_mass * veh.cog_height * self["accel_x"] * self["pitch_velocity"]
             acc_in = float(np.trapezoid(p, dx=dt))
-        ps = self.power_series()
+        s = self._one_pass()
         out = {"road_input": road_in, "acceleration_input": acc_in}
         for term in ("harvested", "copper_loss", "mechanical_loss", "cable_loss", "viscous_loss"):
-            cols = [f"{term}_{c}" for c in self.corners]
-            out[term] = float(np.trapezoid(ps[cols].to_numpy().sum(axis=1), dx=dt))
+            out[term] = float(np.sum(_trapezoid(s, _POWER_TERMS.index(term), dt)))
         e0 = self.stored_energy(self.initial_state, self.inputs[0])
         e1 = self.stored_energy(self.final_state, self.inputs[-1])
         out["stored"] = e1 - e0
@@ -382,6 +436,195 @@ class SimulationResult:
         df["position"] = self.position
         df.index = pd.Index(self.time, name="time_s")
         return df
+
+
+# -- one pass over the state trajectory -------------------------------------------------
+#
+# Every metric of SimulationResult (mean powers, energies, ride metrics, the
+# dissipation terms of the energy audit) is a sum, a mean square or a peak of a
+# few outputs y = C x + D u. _trajectory_pass computes all of them in one
+# compiled pass over the states: per sample only the ~20 outputs they need, from
+# the nonzero entries of their rows of C and D (about 130 multiply-adds instead
+# of the ~1,000 of the full output map), storing no output series but the
+# bounce acceleration (its weighted r.m.s. needs the whole record).
+
+import numba  # noqa: E402  (used by the kernel below only)
+
+#: Power terms of :meth:`SimulationResult.power_series`, in the kernel's row order.
+_POWER_TERMS = ("harvested", "copper_loss", "mechanical_loss", "cable_loss", "viscous_loss", "dissipated")
+#: Outputs per corner read by the kernel, in its row order (the drive's only where a corner needs them).
+_PASS_OUTPUTS = ("current", "strut_velocity", "device_force", "tire_force", "strut_displacement",
+                 "drive_velocity", "drive_acceleration")
+#: Products per corner the kernel sums, of the current i, strut velocity v, device force f, drive velocity
+#: v_d and acceleration a_d; every power term of power_series is one of them or two times a coefficient.
+_PASS_SUMS = ("i^2", "v^2", "f v", "i v_d", "(v - v_d)^2", "a_d v_d")
+#: Samples per block of the kernel, and partial sums per sum.
+_LANES = 64
+#: Key of the one-pass results in ``SimulationResult._cache`` (no output has this label).
+_PASS_KEY = "<one pass>"
+
+
+def _trapezoid(s: dict, term: int, dt: float) -> np.ndarray:
+    """Trapezoidal integral over the whole run of power term ``term`` of :data:`_POWER_TERMS`, per corner, J."""
+    return dt * (s["all"][term] - 0.5 * (s["first"][term] + s["last"][term]))
+
+
+@numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
+def _trajectory_pass(x, u, weight, xp, xi, xv, up, ui, uv, s0, ng, acc):
+    """The sums behind every metric of :class:`SimulationResult`, in one pass over the states.
+
+    ``x`` (N, n) states, ``u`` (N, m) inputs, ``weight`` (N,) 1.0 where the
+    vehicle moves and 0.0 elsewhere. Output ``q`` is
+    ``sum_e xv[e] x[k, xi[e]] + sum_e uv[e] u[k, ui[e]]`` over the entries
+    of row ``q`` (CSR: ``xp``, ``up``); row ``g * nc + j`` is quantity ``g``
+    of :data:`_PASS_OUTPUTS` (the first ``ng`` of them) at corner ``j``, and
+    the last row is the bounce acceleration, written to ``acc`` (N,).
+    ``s0`` (nc,): the strut displacements at the start.
+
+    Returns ``sums`` (2 * _PASS_SUMS * nc + 2 * nc,): the products of
+    :data:`_PASS_SUMS` summed over all samples (row ``p * nc + j``), then
+    over the moving ones, then the sums of the squared tyre force and of the
+    squared travel; ``peaks`` (nc,) the largest |travel|; and ``[sum of
+    acc^2, max |acc|]``. Products of a drive output are 0 when ``ng`` leaves
+    it out.
+
+    Samples are taken in blocks of ``_LANES``, transposed into a small buffer
+    so that every operation runs along the block (SIMD) and only over the
+    nonzero entries of ``C`` and ``D``; each sum is kept as ``_LANES``
+    partial sums (one per lane), added at the end: that vectorizes without
+    reordering any addition, and bounds the rounding.
+    """
+    nsamp, n = x.shape
+    m = u.shape[1]
+    nq = xp.shape[0] - 1
+    nc = s0.shape[0]
+    B = _LANES
+    npr = len(_PASS_SUMS)
+    nsum = 2 * npr * nc + 2 * nc
+    xt = np.zeros((n, B))
+    ut = np.zeros((m, B))
+    y = np.zeros((nq, B))
+    part = np.zeros((nsum, B))
+    peak = np.zeros((nc, B))
+    a2 = np.zeros(B)
+    apk = np.zeros(B)
+    mov = npr * nc  # first row of the moving sums
+    ride = 2 * npr * nc
+    for b0 in range(0, nsamp, B):
+        L = min(B, nsamp - b0)
+        for kk in range(L):
+            for s in range(n):
+                xt[s, kk] = x[b0 + kk, s]
+            for s in range(m):
+                ut[s, kk] = u[b0 + kk, s]
+        for q in range(nq):
+            yq = y[q]
+            for kk in range(L):
+                yq[kk] = 0.0
+            for e in range(xp[q], xp[q + 1]):
+                c = xv[e]
+                xs = xt[xi[e]]
+                for kk in range(L):
+                    yq[kk] += c * xs[kk]
+            for e in range(up[q], up[q + 1]):
+                c = uv[e]
+                us = ut[ui[e]]
+                for kk in range(L):
+                    yq[kk] += c * us[kk]
+        w = weight[b0 : b0 + L]
+        for j in range(nc):
+            yi, yv, yf, yt, ys = y[j], y[nc + j], y[2 * nc + j], y[3 * nc + j], y[4 * nc + j]
+            ii, vv, fv = part[j], part[nc + j], part[2 * nc + j]
+            iim, vvm, fvm = part[mov + j], part[mov + nc + j], part[mov + 2 * nc + j]
+            tt, ss, pk = part[ride + j], part[ride + nc + j], peak[j]
+            sj = s0[j]
+            for kk in range(L):
+                i = yi[kk]
+                v = yv[kk]
+                wk = w[kk]
+                p = i * i
+                ii[kk] += p
+                iim[kk] += wk * p
+                p = v * v
+                vv[kk] += p
+                vvm[kk] += wk * p
+                p = yf[kk] * v
+                fv[kk] += p
+                fvm[kk] += wk * p
+                t = yt[kk]
+                tt[kk] += t * t
+                d = ys[kk] - sj
+                ss[kk] += d * d
+                pk[kk] = max(pk[kk], abs(d))
+            if ng > 5:
+                yvd = y[5 * nc + j]
+                ivd, cab = part[3 * nc + j], part[4 * nc + j]
+                ivdm, cabm = part[mov + 3 * nc + j], part[mov + 4 * nc + j]
+                for kk in range(L):
+                    vd = yvd[kk]
+                    wk = w[kk]
+                    p = yi[kk] * vd
+                    ivd[kk] += p
+                    ivdm[kk] += wk * p
+                    p = (yv[kk] - vd) * (yv[kk] - vd)
+                    cab[kk] += p
+                    cabm[kk] += wk * p
+            if ng > 6:
+                yvd = y[5 * nc + j]
+                yad = y[6 * nc + j]
+                adv, advm = part[5 * nc + j], part[mov + 5 * nc + j]
+                for kk in range(L):
+                    p = yad[kk] * yvd[kk]
+                    adv[kk] += p
+                    advm[kk] += w[kk] * p
+        ya = y[nq - 1]
+        for kk in range(L):
+            a = ya[kk]
+            acc[b0 + kk] = a
+            a2[kk] += a * a
+            apk[kk] = max(apk[kk], abs(a))
+    sums = np.zeros(nsum)
+    for r in range(nsum):
+        t = 0.0
+        for kk in range(B):
+            t += part[r, kk]
+        sums[r] = t
+    peaks = np.zeros(nc)
+    for j in range(nc):
+        peaks[j] = np.max(peak[j])
+    acc_stats = np.zeros(2)
+    for kk in range(B):
+        acc_stats[0] += a2[kk]
+    acc_stats[1] = np.max(apk)
+    return sums, peaks, acc_stats
+
+
+def _power_terms_of_products(infos) -> np.ndarray:
+    """``T`` with ``terms = T @ products``: the power terms of :data:`_POWER_TERMS` (rows ``t * nc + j``) from
+    the products of :data:`_PASS_SUMS` (rows ``p * nc + j``), as :meth:`SimulationResult.power_series`
+    defines them (Wh, W or J alike: the map is linear)."""
+    nc = len(infos)
+    T = np.zeros((len(_POWER_TERMS) * nc, len(_PASS_SUMS) * nc))
+    for j, info in enumerate(infos):
+        def put(term, product, c):
+            T[_POWER_TERMS.index(term) * nc + j, _PASS_SUMS.index(product) * nc + j] = c
+
+        put("harvested", "i^2", info["load_resistance"])
+        put("copper_loss", "i^2", info["internal_resistance"])
+        put("mechanical_loss", "a_d v_d", info["reflected_mass"] - info["ideal_mass"])
+        put("mechanical_loss", "i v_d", info["force_constant"] - info["emf_constant"])
+        put("cable_loss", "(v - v_d)^2", info["cable_damping"] if info["cable"] else 0.0)
+        put("viscous_loss", "v^2", info["viscous"])
+        put("dissipated", "f v", 1.0)
+    return T
+
+
+def _sparse_rows(mat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Row pointers, column indices and values of the nonzero entries of ``mat`` (CSR)."""
+    nz = mat != 0.0
+    ptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
+    cols = np.nonzero(nz)[1].astype(np.int64)
+    return ptr, cols, np.ascontiguousarray(mat[nz], dtype=float)
 
 
 def _strut_rows(model: Model) -> np.ndarray:

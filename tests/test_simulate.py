@@ -1,4 +1,6 @@
-"""Full-cycle simulation: against scipy.signal.lsim, the energy audit, determinism, convergence."""
+"""Full-cycle simulation: against scipy.signal.lsim, the energy audit, determinism, convergence, the metrics."""
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -6,6 +8,7 @@ import scipy.signal
 
 from ehsa.cycles import DrivingCycle, load_cycle
 from ehsa.harvesters import PAPER_DESIGNS, ViscousDamper
+from ehsa.metrics import WK_PARAMETERS
 from ehsa.simulate import simulate
 from ehsa.vehicle import TWIZY_45
 
@@ -139,3 +142,143 @@ def test_to_pandas_and_replay_inputs(wltc_slice):
 def test_bad_input(kw, match, wltc_slice):
     with pytest.raises(ValueError, match=match):
         simulate(TWIZY_45, PAPER_DESIGNS["ball_screw"], wltc_slice, **kw)
+
+
+# -- the metric methods against the definitions, in plain numpy --------------------------------
+
+LOSSY = replace(PAPER_DESIGNS["rack_pinion"], efficiency=0.9, gearbox_efficiency=0.95)
+LOSSY_CABLE = replace(PAPER_DESIGNS["cable_drive"], efficiency=0.92)
+METRIC_CASES = {
+    **DEVICES,
+    "lossy_rack_pinion": LOSSY,  # m_eq != m_ideal and n k_i / eta != n k_e: mechanical losses
+    "lossy_cable": LOSSY_CABLE,
+    "mixed": {"FL": PAPER_DESIGNS["cable_drive"], "FR": ViscousDamper(900.0), "RL": LOSSY,
+              "RR": PAPER_DESIGNS["ball_screw"]},
+}
+
+
+def _wk(f):
+    """W_k(f) (complex) from ISO 2631-1 Annex A's four factors, written out again here."""
+    p = WK_PARAMETERS
+    s = 2j * np.pi * f
+    w = {k: 2 * np.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6")}
+    h = (s**2 / (s**2 + s * w["f1"] / p["Q1"] + w["f1"] ** 2)
+         * w["f2"] ** 2 / (s**2 + s * w["f2"] / p["Q1"] + w["f2"] ** 2)
+         * (1 + s / w["f3"]) / (1 + s / (p["Q4"] * w["f4"]) + s**2 / w["f4"] ** 2)
+         * (s**2 + s * w["f5"] / p["Q5"] + w["f5"] ** 2) / (s**2 + s * w["f6"] / p["Q6"] + w["f6"] ** 2))
+    return h
+
+
+def _plain_metrics(r, moving_only=True):
+    """mean_powers and ride_metrics from their definitions: every output from y = C x + D u, numpy only."""
+    m = r.model
+    y = r.states @ m.C.T + r.inputs @ m.D.T
+
+    def out(label):
+        return y[:, m.output_labels.index(label)]
+
+    mask = r.speed > 1e-3 if moving_only else np.ones(r.time.size, bool)
+    dt = 1.0 / r.sample_rate
+    km = (r.position[-1] - r.position[0]) / 1000.0
+    powers = {}
+    for info in m.corner_info:
+        c = info["corner"]
+        i, v, f = out(f"current_{c}"), out(f"strut_velocity_{c}"), out(f"device_force_{c}")
+        vd, ad = out(f"drive_velocity_{c}"), out(f"drive_acceleration_{c}")
+        terms = {
+            "harvested": info["load_resistance"] * i**2,
+            "copper_loss": info["internal_resistance"] * i**2,
+            "mechanical_loss": (info["reflected_mass"] - info["ideal_mass"]) * ad * vd
+            + (info["force_constant"] - info["emf_constant"]) * i * vd,
+            "cable_loss": info["cable_damping"] * (v - vd) ** 2 if info["cable"] else 0 * v,
+            "viscous_loss": info["viscous"] * v**2,
+            "dissipated": f * v,
+        }
+        row = {k: p[mask].mean() for k, p in terms.items()}
+        h = terms["harvested"]
+        row["energy_Wh"] = dt * (h.sum() - 0.5 * (h[0] + h[-1])) / 3600.0  # trapezoid, whole run
+        row["Wh_per_km"] = row["energy_Wh"] / km
+        powers[c] = row
+    acc = out("bounce_acceleration")
+    n = acc.size
+    # ISO 2631-1 a_w of the record taken as periodic: the weighting applied on the full DFT
+    f = np.fft.fftfreq(n, d=dt)
+    wk = _wk(np.abs(f))
+    wk = np.where(f < 0, np.conj(wk), wk)  # W(-f) = conj W(f): a real filter
+    if n % 2 == 0:
+        wk[n // 2] = wk[n // 2].real  # the Nyquist bin of a real record is weighted by Re W
+    aw_t = np.fft.ifft(np.fft.fft(acc) * wk)
+    assert np.max(np.abs(aw_t.imag)) < 1e-9 * np.max(np.abs(aw_t.real))
+    aw_t = aw_t.real
+    ride = {"cog_aw": np.sqrt(np.mean(aw_t**2)), "cog_vdv": (np.sum(aw_t**4) * dt) ** 0.25,
+            "cog_rms": np.sqrt(np.mean(acc**2)), "cog_peak": np.max(np.abs(acc))}
+    static = m.vehicle.static_tire_load
+    for j, c in enumerate(m.corners):
+        ride[f"tire_load_ratio_{c}"] = np.sqrt(np.mean(out(f"tire_force_{c}") ** 2)) / static[j]
+    for c in m.corners:
+        k = m.output_labels.index(f"strut_displacement_{c}")
+        travel = out(f"strut_displacement_{c}") - m.C[k] @ r.initial_state
+        ride[f"travel_rms_{c}"] = np.sqrt(np.mean(travel**2))
+        ride[f"travel_peak_{c}"] = np.max(np.abs(travel))
+    return powers, ride
+
+
+@pytest.mark.parametrize("key", list(METRIC_CASES))
+@pytest.mark.parametrize("moving_only", [True, False])
+def test_mean_powers_follow_their_definitions(key, moving_only):
+    # 40 s of WLTC class 3b from a stop (585-605 s) to 12.5 m/s: the last sample's power is not
+    # negligible, as the trapezoidal energy's end correction must be
+    cyc = load_cycle("wltc_class3b").slice(585.0, 625.0)
+    r = simulate(TWIZY_45, METRIC_CASES[key], cyc, seed=4, sample_rate=200.0, wheel_input="paper")
+    assert r.moving.any() and not r.moving.all()
+    want, _ = _plain_metrics(r, moving_only)
+    got = r.mean_powers(moving_only=moving_only)
+    assert list(got.columns) == ["harvested", "copper_loss", "mechanical_loss", "cable_loss", "viscous_loss",
+                                 "dissipated", "energy_Wh", "Wh_per_km"]
+    for c, row in want.items():
+        for col, value in row.items():
+            assert got.loc[c, col] == pytest.approx(value, rel=1e-11, abs=1e-12 * abs(want[c]["dissipated"])), (c, col)
+    if key.startswith("lossy"):
+        assert (got["mechanical_loss"] > 0).all()
+
+
+@pytest.mark.parametrize("key", ["ball_screw", "cable_drive", "viscous", "mixed"])
+@pytest.mark.parametrize("duration, rate", [(30.0, 200.0), (31.0, 199.0)])  # 6001 and 6170 samples
+def test_ride_metrics_follow_their_definitions(key, duration, rate):
+    cyc = load_cycle("us06").slice(100.0, 100.0 + duration)
+    r = simulate(TWIZY_45, METRIC_CASES[key], cyc, seed=2, sample_rate=rate)
+    assert r.time.size == round(duration * rate) + 1
+    _, want = _plain_metrics(r)
+    got = r.ride_metrics()
+    assert set(want) | {"tire_load_ratio_max", "travel_rms_max", "travel_peak_max"} == set(got.index)
+    for k, value in want.items():
+        assert got[k] == pytest.approx(value, rel=1e-10), k
+    assert got["travel_peak_max"] == max(want[f"travel_peak_{c}"] for c in r.corners)
+    unweighted = r.ride_metrics(weighted=False)
+    assert "cog_aw" not in unweighted and "cog_vdv" not in unweighted
+    assert unweighted.to_dict() == got.drop(["cog_aw", "cog_vdv"]).to_dict()
+
+
+def test_seat_metrics_are_those_of_the_body_acceleration_there():
+    r = simulate(TWIZY_45, PAPER_DESIGNS["rack_pinion"], load_cycle("us06").slice(100.0, 130.0), seed=2,
+                 sample_rate=200.0)
+    x, y = 0.4, 0.25
+    a = r["bounce_acceleration"] - x * r["pitch_acceleration"] + y * r["roll_acceleration"]
+    got = r.ride_metrics(seat=(x, y))
+    assert got["seat_rms"] == pytest.approx(np.sqrt(np.mean(a**2)), rel=1e-12)
+    assert got["seat_peak"] == pytest.approx(np.max(np.abs(a)), rel=1e-12)
+    assert got["seat_aw"] > 0 and got["seat_aw"] != got["cog_aw"]
+    assert {"seat_aw", "seat_vdv"}.isdisjoint(r.ride_metrics(seat=(x, y), weighted=False).index)
+
+
+def test_metrics_of_a_quarter_car_follow_their_definitions():
+    q = TWIZY_45.quarter("RL")
+    r = simulate(q, PAPER_DESIGNS["cable_drive"], load_cycle("wltc_class3b").slice(560.0, 600.0), seed=1,
+                 sample_rate=200.0)
+    powers, ride = _plain_metrics(r)
+    got = r.mean_powers()
+    for col, value in powers["Q"].items():
+        assert got.loc["Q", col] == pytest.approx(value, rel=1e-11), col
+    rm = r.ride_metrics()
+    for k, value in ride.items():
+        assert rm[k] == pytest.approx(value, rel=1e-10), k
