@@ -21,17 +21,17 @@ module runs such sweeps without the bookkeeping of one call per simulation:
 
 Two levels of metrics
 ---------------------
-``metrics="full"`` calls the :class:`~ehsa.simulate.SimulationResult`
-methods (:meth:`~ehsa.simulate.SimulationResult.mean_powers`,
-:meth:`~ehsa.simulate.SimulationResult.ride_metrics`,
-:meth:`~ehsa.simulate.SimulationResult.energy_audit`), as
-:func:`ehsa.compare.run_comparison` does. ``metrics="sweep"`` (the default)
-computes the same mean powers and energies and the same ride metrics except
-the vibration dose value and the seat, without the energy audit, in one pass
-over the state trajectory: only the outputs they need, block by block, and
-the W_k-weighted r.m.s. from one FFT (Parseval) instead of a forward and an
-inverse one. That is about three times faster on a full WLTC, and its
-numbers equal the ``"full"`` ones to rounding (``tests/test_sweep.py``).
+Every metric is that of :class:`~ehsa.simulate.SimulationResult`: its
+:meth:`~ehsa.simulate.SimulationResult.mean_powers` and
+:meth:`~ehsa.simulate.SimulationResult.ride_metrics`, which share one
+compiled pass over the state trajectory. ``metrics="sweep"`` (the default)
+leaves out what costs FFTs of the whole record — the vibration dose value,
+the seat (``ride_metrics(weighted=False)``) — and computes ``cog_aw`` for
+all designs of a point at once, two records per FFT
+(``ehsa.metrics._weighted_rms_many``: :func:`ehsa.metrics.weighted_rms`
+of each, to rounding). ``metrics="full"`` adds the vibration dose value,
+the seat metrics and the energy audit's relative residual, as
+:func:`ehsa.compare.run_comparison` reports them.
 
 Road classes and linearity
 --------------------------
@@ -62,6 +62,7 @@ import numpy as np
 import pandas as pd
 
 from ._validation import require_choice, require_positive
+from .metrics import _weighted_rms_many
 from .road import ROAD_CLASSES, RoadBand, road_class as _road_class
 from .simulate import DEFAULT_SAMPLE_RATE, simulate
 
@@ -95,8 +96,6 @@ RATIO_COLUMNS = ("cog_aw", "tire_load_ratio_max", "travel_rms_max")
 
 _METRICS = ("sweep", "full")
 _CONVENTIONS = ("physical", "paper")
-#: Rows of the state trajectory per block in the one-pass metrics (a few MB).
-_BLOCK = 16384
 
 
 @dataclass(frozen=True)
@@ -200,138 +199,6 @@ class SweepResult:
         return {"per_corner": self.per_corner, "ride": self.ride, "totals": self.totals()}
 
 
-def _weighted_rms(a: np.ndarray, fs: float, cache: dict) -> float:
-    """:func:`ehsa.metrics.weighted_rms` from one real FFT (Parseval), the weighting cached per length.
-
-    :func:`~ehsa.metrics.weighted_acceleration` multiplies the record's real
-    FFT by ``W_k(f)`` and transforms back; the mean square of that record is
-    the weighted spectrum's energy, counted the way :func:`numpy.fft.irfft`
-    reads a half spectrum (the real part of the DC and, for an even length,
-    the Nyquist bin; every other bin twice).
-    """
-    from .metrics import wk_weighting
-
-    n = a.size
-    key = (n, float(fs))
-    if key not in cache:
-        cache.clear()  # one length at a time: a batch's points are grouped by cycle
-        cache[key] = wk_weighting(np.fft.rfftfreq(n, d=1.0 / fs))
-    y = np.fft.rfft(a) * cache[key]
-    last = y.size - 1 if n % 2 == 0 else y.size  # an even length ends on the Nyquist bin
-    energy = y[0].real ** 2 + 2.0 * float(np.sum(y[1:last].real ** 2 + y[1:last].imag ** 2))
-    if n % 2 == 0:
-        energy += y[-1].real ** 2
-    return math.sqrt(max(energy, 0.0)) / n
-
-
-def _sweep_metrics(r, wk_cache: dict) -> tuple[pd.DataFrame, dict]:
-    """Mean powers per corner and ride metrics of one run in one pass over its states."""
-    model = r.model
-    corners = r.corners
-    infos = model.corner_info
-    labels, pos = [], {}
-
-    def need(label):
-        if label not in pos:
-            pos[label] = len(labels)
-            labels.append(label)
-        return pos[label]
-
-    plan = []
-    for info in infos:
-        c = info["corner"]
-        dm = info["reflected_mass"] - info["ideal_mass"]
-        dk = info["force_constant"] - info["emf_constant"]
-        p = dict(i=need(f"current_{c}"), v=need(f"strut_velocity_{c}"), f=need(f"device_force_{c}"),
-                 t=need(f"tire_force_{c}"), s=need(f"strut_displacement_{c}"), dm=dm, dk=dk)
-        if dm or dk or info["cable"]:
-            p["vd"] = need(f"drive_velocity_{c}")
-        if dm:
-            p["ad"] = need(f"drive_acceleration_{c}")
-        plan.append(p)
-    k_acc = need("bounce_acceleration")
-    idx = [model.output_labels.index(lab) for lab in labels]
-    cmat = np.ascontiguousarray(model.C[idx].T)
-    dmat = np.ascontiguousarray(model.D[idx].T)
-    use_d = bool(np.any(dmat))
-    s0 = [r.initial_state_strut(j) for j in range(len(corners))]
-
-    n = r.time.size
-    moving = r.moving.astype(float)
-    n_moving = float(moving.sum())
-    if n_moving == 0:
-        raise ValueError("the vehicle never moves in this run: no moving-time mean exists")
-    terms = ("i2", "i2_all", "fv", "v2", "cable", "mech", "t2", "s2")
-    sums = {t: np.zeros(len(corners)) for t in terms}
-    speak = np.zeros(len(corners))
-    ends = np.zeros((2, len(corners)))  # i^2 at the first and last sample (trapezoid)
-    acc = np.empty(n)
-    for a in range(0, n, _BLOCK):
-        b = min(a + _BLOCK, n)
-        y = r.states[a:b] @ cmat
-        if use_d:
-            y += r.inputs[a:b] @ dmat
-        m = moving[a:b]
-        acc[a:b] = y[:, k_acc]
-        for j, p in enumerate(plan):
-            i, v = y[:, p["i"]], y[:, p["v"]]
-            i2 = i * i
-            sums["i2"][j] += i2 @ m
-            sums["i2_all"][j] += i2.sum()
-            sums["fv"][j] += (y[:, p["f"]] * v) @ m
-            sums["v2"][j] += (v * v) @ m
-            if "vd" in p:
-                vd = y[:, p["vd"]]
-                if infos[j]["cable"]:
-                    sums["cable"][j] += ((v - vd) ** 2) @ m
-                mech = p["dk"] * i * vd
-                if "ad" in p:
-                    mech = mech + p["dm"] * y[:, p["ad"]] * vd
-                sums["mech"][j] += mech @ m
-            t = y[:, p["t"]]
-            sums["t2"][j] += t @ t
-            s = y[:, p["s"]] - s0[j]
-            sums["s2"][j] += s @ s
-            speak[j] = max(speak[j], float(np.max(np.abs(s))))
-            if a == 0:
-                ends[0, j] = i2[0]
-            if b == n:
-                ends[1, j] = i2[-1]
-
-    dt = 1.0 / r.sample_rate
-    km = (r.position[-1] - r.position[0]) / 1000.0
-    rows = []
-    for j, info in enumerate(infos):
-        i2_mean = sums["i2"][j] / n_moving
-        energy = info["load_resistance"] * dt * (sums["i2_all"][j] - 0.5 * (ends[0, j] + ends[1, j])) / 3600.0
-        rows.append({
-            "harvested": info["load_resistance"] * i2_mean,
-            "copper_loss": info["internal_resistance"] * i2_mean,
-            "mechanical_loss": sums["mech"][j] / n_moving,
-            "cable_loss": info["cable_damping"] * sums["cable"][j] / n_moving if info["cable"] else 0.0,
-            "viscous_loss": info["viscous"] * sums["v2"][j] / n_moving,
-            "dissipated": sums["fv"][j] / n_moving,
-            "energy_Wh": energy,
-            "Wh_per_km": energy / km if km > 0 else np.nan,
-        })
-    powers = pd.DataFrame(rows, index=pd.Index(corners, name="corner"))
-
-    static = np.asarray(model.vehicle.static_tire_load, dtype=float)
-    ride = {
-        "cog_aw": _weighted_rms(acc, r.sample_rate, wk_cache),
-        "cog_rms": math.sqrt(float(acc @ acc) / n),
-        "cog_peak": float(np.max(np.abs(acc))),
-    }
-    for j, c in enumerate(corners):
-        ride[f"tire_load_ratio_{c}"] = math.sqrt(sums["t2"][j] / n) / float(static[j])
-    for j, c in enumerate(corners):
-        ride[f"travel_rms_{c}"] = math.sqrt(sums["s2"][j] / n)
-        ride[f"travel_peak_{c}"] = float(speak[j])
-    for stem in ("tire_load_ratio", "travel_rms", "travel_peak"):
-        ride[f"{stem}_max"] = max(ride[f"{stem}_{c}"] for c in corners)
-    return powers, ride
-
-
 def run_batch(
     designs: Mapping[str, object],
     vehicle,
@@ -404,38 +271,48 @@ def run_batch(
 
     total = len(points) * len(designs)
     done = 0
-    wk_cache: dict = {}
-    per_corner, ride = [], []
+    sims, powers, ride = [], [], []  # per simulation: keys, (ncorner, 8) powers, ride metrics
+    corners = None
     start = _time.perf_counter()
     for point in points:
         cycle = cycles[point.cycle]
         road = None if roads is None else np.asarray(roads(point), dtype=float)
+        accelerations = []
         for name, device in designs.items():
             r = simulate(vehicle, device, cycle, road_class=point.road_class, seed=point.seed,
                          sample_rate=sample_rate, wheel_input=point.wheel_input,
                          pitch_from_acceleration=pitch_from_acceleration, band=band, road=road)
             road = r.inputs[:, : len(r.corners)]
+            corners = r.corners
             keys = {**point.keys(), "design": name}
+            mp = r.mean_powers()
             if metrics == "full":
-                powers = r.mean_powers()
                 rm = r.ride_metrics(seat=seat).to_dict()
                 rm["energy_audit_relative_residual"] = float(r.energy_audit()["relative_residual"])
             else:
-                powers, rm = _sweep_metrics(r, wk_cache)
-            powers = powers.reset_index()
-            for i, (k, v) in enumerate(keys.items()):
-                powers.insert(i, k, v)
-            per_corner.append(powers)
+                rm = {"cog_aw": np.nan, **r.ride_metrics(weighted=False).to_dict()}
+                accelerations.append(r._one_pass()["acc"])  # the record ride_metrics rates
+            sims.append(keys)
+            powers.append(mp[list(POWER_COLUMNS)].to_numpy())
             ride.append({**keys, **rm, "distance_km": float(r.position[-1] - r.position[0]) / 1000.0,
                          "samples": int(r.time.size)})
             done += 1
             if progress is not None:
                 progress(done, total, f"{point.cycle} {point.road_class} {point.wheel_input} seed {point.seed} "
-                                      f"{name}: {powers['harvested'].sum():.2f} W")
+                                      f"{name}: {mp['harvested'].sum():.2f} W")
+        if accelerations:
+            aw = _weighted_rms_many(accelerations, sample_rate)
+            for row, value in zip(ride[-len(accelerations):], aw):
+                row["cog_aw"] = float(value)
     elapsed = _time.perf_counter() - start
+    nc = len(corners)
+    table = {k: np.repeat([keys[k] for keys in sims], nc) for k in (*POINT_KEYS, "design")}
+    table["corner"] = np.tile(np.asarray(corners, dtype=object), len(sims))
+    values = np.concatenate(powers)
+    table.update({c: values[:, k] for k, c in enumerate(POWER_COLUMNS)})
     meta = dict(designs=list(designs), n_points=len(points), simulations=total, metrics=metrics,
                 sample_rate=float(sample_rate), elapsed_s=elapsed)
-    return SweepResult(pd.concat(per_corner, ignore_index=True), pd.DataFrame(ride), meta)
+    return SweepResult(pd.DataFrame(table), pd.DataFrame(ride), meta)
 
 
 def spectral_batch(

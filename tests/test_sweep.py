@@ -8,7 +8,7 @@ import pytest
 
 from ehsa.cycles import load_cycle
 from ehsa.harvesters import PAPER_DESIGNS, ViscousDamper
-from ehsa.metrics import weighted_rms
+from ehsa.metrics import _weighted_rms_many, rms, weighted_acceleration, weighted_rms
 from ehsa.road import ROAD_CLASSES
 from ehsa.simulate import simulate
 from ehsa.spectral import POWER_TERMS, cycle_mean_powers
@@ -17,7 +17,6 @@ from ehsa.sweep import (
     POWER_COLUMNS,
     ProgressBar,
     SweepPoint,
-    _weighted_rms,
     run_batch,
     spectral_batch,
     summarize,
@@ -103,17 +102,21 @@ def test_tables_are_tidy(both):
     assert row["harvested"].item() == pytest.approx(one["harvested"].sum(), rel=1e-14)
 
 
-def test_one_pass_metrics_equal_the_simulation_results_own(both):
-    """The "sweep" metrics are a second implementation of mean_powers/ride_metrics: they must agree."""
+def test_sweep_metrics_are_the_simulation_results_own(both):
+    """"sweep" leaves out the VDV and the energy audit and rates cog_aw of a point's designs together: the
+    shared columns must equal those of SimulationResult.mean_powers/ride_metrics ("full")."""
     fast, full = both
     keys = [*POINT_KEYS, "design", "corner"]
     a = fast.per_corner.set_index(keys)[list(POWER_COLUMNS)]
     b = full.per_corner.set_index(keys)[list(POWER_COLUMNS)]
-    np.testing.assert_allclose(a.to_numpy(), b.loc[a.index].to_numpy(), rtol=1e-10, atol=1e-12)
+    np.testing.assert_array_equal(a.to_numpy(), b.loc[a.index].to_numpy())
     shared = [c for c in fast.ride.columns if c in full.ride.columns and c not in (*POINT_KEYS, "design")]
     assert {"cog_aw", "tire_load_ratio_max", "travel_rms_max", "travel_peak_FL"} <= set(shared)
-    np.testing.assert_allclose(fast.ride[shared].to_numpy(float), full.ride[shared].to_numpy(float), rtol=1e-10)
+    others = [c for c in shared if c != "cog_aw"]
+    np.testing.assert_array_equal(fast.ride[others].to_numpy(float), full.ride[others].to_numpy(float))
+    np.testing.assert_allclose(fast.ride["cog_aw"], full.ride["cog_aw"], rtol=1e-12)
     assert {"cog_vdv", "energy_audit_relative_residual"} <= set(full.ride.columns) - set(fast.ride.columns)
+    assert np.all(np.abs(full.ride["energy_audit_relative_residual"]) < 1e-3)
 
 
 def test_harvesters_harvest_and_the_baseline_does_not(both):
@@ -127,9 +130,33 @@ def test_harvesters_harvest_and_the_baseline_does_not(both):
 
 
 @pytest.mark.parametrize("n", [4001, 4000])
-def test_weighted_rms_from_one_fft_equals_the_metrics_module(n):
-    a = np.random.default_rng(n).standard_normal(n) + 0.3
-    assert _weighted_rms(a, 250.0, {}) == pytest.approx(weighted_rms(a, 250.0), rel=1e-12)
+@pytest.mark.parametrize("k", [1, 2, 5])
+def test_weighted_rms_of_many_records_two_per_fft_equals_each_alone(n, k):
+    """The batched a_w of run_batch: pairs of records share a complex FFT, and each must still get its own
+    a_w = rms(weighted_acceleration(record)), whatever the other record's scale and spectrum."""
+    rng = np.random.default_rng(n + k)
+    records = rng.standard_normal((n, k)) * np.array([1.0, 3e3, 1e-4, 0.2, 7.0])[:k] + 0.3
+    if k >= 2:
+        records[:, 1] = np.cumsum(records[:, 1]) * 1e-2  # a random walk: mostly below the 0.4 Hz high pass
+    if k == 5:
+        records[:, 3] = 0.0  # nothing to weight
+    got = _weighted_rms_many(list(records.T), 250.0)
+    want = np.array([rms(weighted_acceleration(records[:, j], 250.0)) if records[:, j].any() else 0.0
+                     for j in range(k)])
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(got, [weighted_rms(records[:, j], 250.0) if records[:, j].any() else 0.0
+                                     for j in range(k)], rtol=1e-12)
+
+
+def test_weighted_rms_of_many_records_refuses_bad_input():
+    with pytest.raises(ValueError, match="records is empty"):
+        _weighted_rms_many([], 100.0)
+    with pytest.raises(ValueError, match=r"records\[1\] must be finite"):
+        _weighted_rms_many([np.ones(3), np.array([0.0, np.nan, 1.0])], 100.0)
+    with pytest.raises(ValueError, match=r"one length: records\[0\] has 10 samples, records\[1\] 9"):
+        _weighted_rms_many([np.ones(10), np.ones(9)], 100.0)
+    with pytest.raises(ValueError, match="fs"):
+        _weighted_rms_many([np.ones(10)], 0.0)
 
 
 def test_a_point_road_is_shared_by_all_designs_and_equals_its_seed(window):

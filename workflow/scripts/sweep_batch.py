@@ -2,17 +2,22 @@
 
 from _study import build_band, build_vehicle, log_to, sample_rate, sweep_designs
 
-log = log_to(snakemake)
+log = log_to(snakemake)  # before numpy and numba: caps their thread pools at the job's threads
+
+import numba
 
 from ehsa.cycles import load_cycle
 from ehsa.sweep import ProgressBar, run_batch, sweep_points
 
+if numba.get_num_threads() != snakemake.threads:  # numba was imported before log_to could set its pool
+    raise RuntimeError(f"numba runs {numba.get_num_threads()} threads in a job of {snakemake.threads}")
 cfg = snakemake.config
 settings = snakemake.params.sweep
 wc = snakemake.wildcards
 designs = sweep_designs(snakemake.input.variants, settings["variants"], cfg)
 points = sweep_points([wc.cycle], [wc.road_class], settings["seeds"], settings["wheel_inputs"])
-log.info("%d points x %d designs (%s)", len(points), len(designs), ", ".join(designs))
+log.info("%d points x %d designs (%s), %d numba thread(s)", len(points), len(designs), ", ".join(designs),
+         numba.get_num_threads())
 result = run_batch(
     designs,
     build_vehicle(cfg),
