@@ -181,9 +181,9 @@ class SweepResult:
         ``metrics="full"`` all of :meth:`~ehsa.simulate.SimulationResult.ride_metrics`
         and ``energy_audit_relative_residual``), ``distance_km`` and ``samples``.
     meta : dict
-        Settings of the batch, the number of simulations and the wall time
-        (s) spent simulating (not part of the tables, which are reproducible
-        to the bit).
+        Settings of the batch, the numbers of results and of simulations run
+        and the wall time (s) spent (not part of the tables, which are
+        reproducible to the bit).
     """
 
     per_corner: pd.DataFrame
@@ -197,6 +197,23 @@ class SweepResult:
     def to_tables(self) -> dict[str, pd.DataFrame]:
         """The tables by name: ``per_corner``, ``ride``, ``totals``."""
         return {"per_corner": self.per_corner, "ride": self.ride, "totals": self.totals()}
+
+
+def _twins(designs: Mapping[str, object]) -> dict[str, str]:
+    """Design name -> the first name of the same device (itself if none comes before).
+
+    Two names may well hold one device: a variant snapped to the catalogue
+    value that the configured design already has, say. On the same road such
+    designs give bit-identical results, so :func:`run_batch` and
+    :func:`spectral_batch` compute each device once.
+    """
+    first: list[tuple[str, object]] = []
+    out = {}
+    for name, device in designs.items():
+        out[name] = next((n for n, d in first if type(d) is type(device) and d == device), name)
+        if out[name] == name:
+            first.append((name, device))
+    return out
 
 
 def run_batch(
@@ -220,7 +237,8 @@ def run_batch(
     designs : mapping
         Name → device (or per-corner devices, as :func:`ehsa.simulate.simulate`
         takes). Include a baseline (e.g. ``ViscousDamper(1500.0)``) to get
-        paired ratios from :func:`summarize`.
+        paired ratios from :func:`summarize`. Names that hold equal devices
+        get the results of one simulation (bit-identical to simulating each).
     vehicle : FullCar or QuarterCar
     cycles : mapping
         Cycle name → :class:`~ehsa.cycles.DrivingCycle`; every point's
@@ -238,13 +256,16 @@ def run_batch(
     seat : (x, y), optional
         Seat position for ``metrics="full"`` (m from the CoG).
     progress : callable, optional
-        ``progress(done, total, message)`` after each simulation (e.g. a
-        :class:`ProgressBar`).
+        ``progress(done, total, message)`` after each design at each point
+        (e.g. a :class:`ProgressBar`).
 
     Returns
     -------
     SweepResult
-        Same inputs → bit-identical tables.
+        Same inputs → bit-identical tables. ``meta`` holds ``simulations``
+        (results: points × designs), ``simulated`` (the distinct devices'
+        simulations run), ``twins`` (name → the name whose device it
+        shares) and ``elapsed_s``.
 
     Raises
     ------
@@ -269,48 +290,59 @@ def run_batch(
         raise ValueError("seat metrics need metrics='full'")
     require_positive("sample_rate", sample_rate)
 
+    twin = _twins(designs)
     total = len(points) * len(designs)
     done = 0
-    sims, powers, ride = [], [], []  # per simulation: keys, (ncorner, 8) powers, ride metrics
+    sims, powers, ride = [], [], []  # per result: keys, (ncorner, 8) powers, ride metrics
     corners = None
     start = _time.perf_counter()
     for point in points:
         cycle = cycles[point.cycle]
         road = None if roads is None else np.asarray(roads(point), dtype=float)
-        accelerations = []
+        here = {}  # design name -> (powers, ride metrics) of this point's simulations
+        accelerations = {}
         for name, device in designs.items():
-            r = simulate(vehicle, device, cycle, road_class=point.road_class, seed=point.seed,
-                         sample_rate=sample_rate, wheel_input=point.wheel_input,
-                         pitch_from_acceleration=pitch_from_acceleration, band=band, road=road)
-            road = r.inputs[:, : len(r.corners)]
-            corners = r.corners
             keys = {**point.keys(), "design": name}
-            mp = r.mean_powers()
-            if metrics == "full":
-                rm = r.ride_metrics(seat=seat).to_dict()
-                rm["energy_audit_relative_residual"] = float(r.energy_audit()["relative_residual"])
+            if twin[name] == name:
+                r = simulate(vehicle, device, cycle, road_class=point.road_class, seed=point.seed,
+                             sample_rate=sample_rate, wheel_input=point.wheel_input,
+                             pitch_from_acceleration=pitch_from_acceleration, band=band, road=road)
+                road = r.inputs[:, : len(r.corners)]
+                corners = r.corners
+                mp = r.mean_powers()[list(POWER_COLUMNS)].to_numpy()
+                if metrics == "full":
+                    rm = r.ride_metrics(seat=seat).to_dict()
+                    rm["energy_audit_relative_residual"] = float(r.energy_audit()["relative_residual"])
+                else:
+                    rm = {"cog_aw": np.nan, **r.ride_metrics(weighted=False).to_dict()}
+                    accelerations[name] = r._one_pass()["acc"]  # the record ride_metrics rates
+                rm["distance_km"] = float(r.position[-1] - r.position[0]) / 1000.0
+                rm["samples"] = int(r.time.size)
+                here[name] = (mp, rm)
+                note = ""
             else:
-                rm = {"cog_aw": np.nan, **r.ride_metrics(weighted=False).to_dict()}
-                accelerations.append(r._one_pass()["acc"])  # the record ride_metrics rates
+                note = f" (the device of {twin[name]}: not simulated again)"
+            mp, rm = here[twin[name]]
             sims.append(keys)
-            powers.append(mp[list(POWER_COLUMNS)].to_numpy())
-            ride.append({**keys, **rm, "distance_km": float(r.position[-1] - r.position[0]) / 1000.0,
-                         "samples": int(r.time.size)})
+            powers.append(mp)
+            ride.append({**keys, **rm})
             done += 1
             if progress is not None:
                 progress(done, total, f"{point.cycle} {point.road_class} {point.wheel_input} seed {point.seed} "
-                                      f"{name}: {mp['harvested'].sum():.2f} W")
+                                      f"{name}: {mp[:, 0].sum():.2f} W{note}")
         if accelerations:
-            aw = _weighted_rms_many(accelerations, sample_rate)
-            for row, value in zip(ride[-len(accelerations):], aw):
-                row["cog_aw"] = float(value)
+            aw = dict(zip(accelerations, _weighted_rms_many(list(accelerations.values()), sample_rate)))
+            for row in ride[-len(designs):]:
+                row["cog_aw"] = float(aw[twin[row["design"]]])
     elapsed = _time.perf_counter() - start
     nc = len(corners)
     table = {k: np.repeat([keys[k] for keys in sims], nc) for k in (*POINT_KEYS, "design")}
     table["corner"] = np.tile(np.asarray(corners, dtype=object), len(sims))
     values = np.concatenate(powers)
     table.update({c: values[:, k] for k, c in enumerate(POWER_COLUMNS)})
-    meta = dict(designs=list(designs), n_points=len(points), simulations=total, metrics=metrics,
+    distinct = sum(1 for name in designs if twin[name] == name)
+    meta = dict(designs=list(designs), twins={n: t for n, t in twin.items() if n != t}, n_points=len(points),
+                simulations=total, simulated=distinct * len(points), metrics=metrics,
                 sample_rate=float(sample_rate), elapsed_s=elapsed)
     return SweepResult(pd.DataFrame(table), pd.DataFrame(ride), meta)
 
@@ -352,7 +384,8 @@ def spectral_batch(
     first class, and scaled by :math:`G_d(n_0)` of each class over that of the
     first. That is exact: both conventions' cross-spectral densities
     (:func:`ehsa.road.wheel_cross_spectrum`) are proportional to
-    :math:`G_d(n_0)`, and every mean power is linear in them.
+    :math:`G_d(n_0)`, and every mean power is linear in them. Names that hold
+    equal devices share one estimate.
     """
     from .spectral import POWER_TERMS, cycle_mean_powers
 
@@ -368,14 +401,18 @@ def spectral_batch(
         require_choice("wheel_input", w, _CONVENTIONS)
     ref = road_classes[0]
     scale = {k: _road_class(k).gd_n0 / _road_class(ref).gd_n0 for k in road_classes}
+    twin = _twins(designs)
     total = len(designs) * len(cycles) * len(wheel_inputs)
     done = 0
     rows = []
     for cname, cycle in cycles.items():
         for w in wheel_inputs:
+            estimates = {}
             for name, device in designs.items():
-                base = cycle_mean_powers(vehicle, device, cycle, road_class=ref, convention=w, band=band,
-                                         n_speeds=n_speeds, n_freq=n_freq)
+                if twin[name] == name:
+                    estimates[name] = cycle_mean_powers(vehicle, device, cycle, road_class=ref, convention=w,
+                                                        band=band, n_speeds=n_speeds, n_freq=n_freq)
+                base = estimates[twin[name]]
                 for k in road_classes:
                     tab = (base[list(POWER_TERMS)] * scale[k]).reset_index()
                     for i, (col, v) in enumerate(dict(cycle=cname, road_class=k, wheel_input=w,

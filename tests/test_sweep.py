@@ -234,6 +234,61 @@ def test_run_batch_refuses_bad_input(window, change, named):
         run_batch(**kw)
 
 
+def test_names_of_one_device_share_one_simulation_and_get_its_results(window, both):
+    """A variant equal to another design (e.g. snapped to the configured value) is simulated once per point."""
+    from dataclasses import replace
+
+    twin = replace(PAPER_DESIGNS["rack_pinion"])  # an equal device, another object
+    other = replace(PAPER_DESIGNS["rack_pinion"], load_resistance=6.2)
+    designs = {**DESIGNS, "rp_twin": twin, "rp_other": other}
+    assert twin == DESIGNS["rack_pinion"] and twin is not DESIGNS["rack_pinion"]
+    points = sweep_points(["w"], ["C"], [0, 1], ["physical", "paper"])
+    seen = []
+    res = run_batch(designs, TWIZY_45, window, points, sample_rate=250.0,
+                    progress=lambda done, total, msg: seen.append(msg))
+    assert res.meta["simulations"] == 4 * len(designs)
+    assert res.meta["simulated"] == 4 * (len(designs) - 1)
+    assert res.meta["twins"] == {"rp_twin": "rack_pinion"}
+    assert sum("not simulated again" in m for m in seen) == 4
+    fast, _ = both
+    keys = [*POINT_KEYS, "corner"]
+    for table, key in ((res.per_corner, keys), (res.ride, list(POINT_KEYS))):
+        mine = table[table["design"] == "rp_twin"].drop(columns="design").set_index(key)
+        orig = table[table["design"] == "rack_pinion"].drop(columns="design").set_index(key)
+        pd.testing.assert_frame_equal(mine, orig, check_exact=True)
+    # the twin's results are those of its own simulation: the batch without it gives the same numbers
+    ref = fast.per_corner[fast.per_corner["design"] == "rack_pinion"].reset_index(drop=True)
+    got = res.per_corner[res.per_corner["design"] == "rp_twin"].reset_index(drop=True)
+    np.testing.assert_array_equal(got[list(POWER_COLUMNS)].to_numpy(), ref[list(POWER_COLUMNS)].to_numpy())
+    ref_aw = fast.ride.loc[fast.ride["design"] == "rack_pinion", "cog_aw"].to_numpy()
+    np.testing.assert_allclose(res.ride.loc[res.ride["design"] == "rp_twin", "cog_aw"], ref_aw, rtol=1e-12)
+    t = res.totals().set_index(["design", "seed", "wheel_input"])["harvested"]
+    assert (t.loc["rp_other"] != t.loc["rack_pinion"]).all()
+
+
+def test_spectral_batch_estimates_one_device_once(monkeypatch):
+    import ehsa.spectral
+
+    cycle = load_cycle("us06").slice(100.0, 160.0)
+    calls = []
+    real = ehsa.spectral.cycle_mean_powers
+
+    def counting(*args, **kwargs):
+        calls.append(args[1])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ehsa.spectral, "cycle_mean_powers", counting)
+    from dataclasses import replace
+
+    designs = {"cd": PAPER_DESIGNS["cable_drive"], "cd_snapped": replace(PAPER_DESIGNS["cable_drive"]),
+               "bs": PAPER_DESIGNS["ball_screw"]}
+    tab = spectral_batch(designs, TWIZY_45, {"u": cycle}, ["C"], ["paper"], n_speeds=5, n_freq=300)
+    assert len(calls) == 2
+    a = tab[tab["design"] == "cd"][list(POWER_TERMS)].to_numpy()
+    b = tab[tab["design"] == "cd_snapped"][list(POWER_TERMS)].to_numpy()
+    np.testing.assert_array_equal(a, b)
+
+
 def test_progress_is_reported_after_every_simulation(window):
     seen = []
     run_batch({"bs": PAPER_DESIGNS["ball_screw"]}, TWIZY_45, window, sweep_points(["w"], ["C"], [0, 1], ["paper"]),

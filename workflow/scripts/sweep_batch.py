@@ -31,5 +31,7 @@ result = run_batch(
 result.per_corner.to_parquet(snakemake.output.per_corner, index=False)
 result.ride.to_parquet(snakemake.output.ride, index=False)
 meta = result.meta
-log.info("%d simulations in %.1f s (%.2f per second)", meta["simulations"], meta["elapsed_s"],
-         meta["simulations"] / meta["elapsed_s"])
+for name, twin in meta["twins"].items():
+    log.info("%s is the device of %s: its results are that simulation's", name, twin)
+log.info("%d results from %d simulations in %.1f s (%.2f simulations per second)", meta["simulations"],
+         meta["simulated"], meta["elapsed_s"], meta["simulated"] / meta["elapsed_s"])
