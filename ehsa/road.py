@@ -541,6 +541,17 @@ class RoadProfile:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 
+    @classmethod
+    def _trusted(cls, height: np.ndarray, dx: float, **kw) -> "RoadProfile":
+        """A profile built by :func:`generate_profile` (valid by construction: not re-checked)."""
+        x = np.arange(height.size, dtype=float) * dx
+        self = object.__new__(cls)
+        for name, value in dict(kw, x=x, height=height, dx=dx).items():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        return self
+
     @property
     def length(self) -> float:
         """Length covered by the profile, m (``x[-1]``)."""
@@ -566,7 +577,7 @@ class RoadProfile:
         return out.reshape(x.shape)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
     """Linear interpolation on the uniform grid ``k dx``; exact at grid points.
 
@@ -672,29 +683,8 @@ def generate_profile(
     n_fft = max(m + 1, int(math.ceil(_MIN_PERIOD_LONGEST_WAVELENGTHS / (band.n_min * dx))))
     n_fft = scipy.fft.next_fast_len(n_fft, real=True)
     period = n_fft * dx
-    dn = 1.0 / period
-    nfreq = n_fft // 2 + 1
-    k = np.arange(nfreq, dtype=float)
-    lo = np.clip((k - 0.5) * dn, band.n_min, band.n_max)
-    hi = np.clip((k + 0.5) * dn, band.n_min, band.n_max)
-    power = _psd_antiderivative(hi, rc.gd_n0, w) - _psd_antiderivative(lo, rc.gd_n0, w)
-    power[hi <= lo] = 0.0
-    power[0] = 0.0
-    if n_fft % 2 == 0:
-        power[-1] = 0.0
-    rng = np.random.default_rng(seed)
-    if mode == "random":
-        xi = rng.standard_normal((2, nfreq))
-        coef = np.sqrt(power) * (xi[0] + 1j * xi[1])
-    else:
-        phi = rng.uniform(0.0, 2.0 * np.pi, nfreq)
-        coef = np.sqrt(2.0 * power) * np.exp(1j * phi)
-    # irfft(c)[j] = (1/N) [c_0 + 2 Re sum_k c_k e^{2 pi i k j / N}], so
-    # c_k = (N/2) A_k e^{i phi_k} gives sum_k A_k cos(2 pi n_k x_j + phi_k).
-    height = scipy.fft.irfft(coef * (n_fft / 2.0), n=n_fft)[: m + 1]
-    x = np.arange(m + 1, dtype=float) * dx
-    return RoadProfile(
-        x=x,
+    height = _synthesize(n_fft, dx, m + 1, rc.gd_n0, w, band, mode, np.random.default_rng(seed))
+    return RoadProfile._trusted(
         height=height,
         road_class=rc,
         seed=seed,
@@ -704,6 +694,39 @@ def generate_profile(
         amplitudes=mode,
         period=period,
     )
+
+
+def _synthesize(n_fft, dx, n_out, gd_n0, w, band, mode, rng):
+    """The first ``n_out`` samples of one spectral synthesis (see :func:`generate_profile`).
+
+    Only the bins whose interval ``[n_k - dn/2, n_k + dn/2]`` meets the band
+    carry power (about 1/8 of them with the default ``dx``): their powers are
+    computed, the others are left at zero. The random draws are those of the
+    full-length arrays (``N//2 + 1`` per draw), whatever the band.
+    """
+    dn = 1.0 / (n_fft * dx)
+    nfreq = n_fft // 2 + 1
+    # bins k with (k + 1/2) dn > n_min and (k - 1/2) dn < n_max (others: zero power)
+    k0 = max(1, int(math.floor(band.n_min / dn - 0.5)))
+    k1 = min(nfreq - (2 if n_fft % 2 == 0 else 1), int(math.ceil(band.n_max / dn + 0.5)))
+    k = np.arange(k0, k1 + 1, dtype=float)
+    lo = np.clip((k - 0.5) * dn, band.n_min, band.n_max)
+    hi = np.clip((k + 0.5) * dn, band.n_min, band.n_max)
+    power = _psd_antiderivative(hi, gd_n0, w) - _psd_antiderivative(lo, gd_n0, w)
+    power[hi <= lo] = 0.0
+    # irfft(c)[j] = (1/N) [c_0 + 2 Re sum_k c_k e^{2 pi i k j / N}], so
+    # c_k = (N/2) A_k e^{i phi_k} gives sum_k A_k cos(2 pi n_k x_j + phi_k).
+    coef = np.zeros(nfreq, dtype=complex)
+    band_coef = coef[k0 : k1 + 1]
+    if mode == "random":
+        xi = rng.standard_normal((2, nfreq))
+        amp = np.sqrt(power) * (n_fft / 2.0)
+        np.multiply(amp, xi[0, k0 : k1 + 1], out=band_coef.real)
+        np.multiply(amp, xi[1, k0 : k1 + 1], out=band_coef.imag)
+    else:
+        phi = rng.uniform(0.0, 2.0 * np.pi, nfreq)[k0 : k1 + 1]
+        band_coef[:] = (np.sqrt(2.0 * power) * (n_fft / 2.0)) * np.exp(1j * phi)
+    return scipy.fft.irfft(coef, n=n_fft, overwrite_x=True)[:n_out]
 
 
 # --------------------------------------------------------------------------
@@ -861,21 +884,44 @@ def wheel_inputs(
             f"position and speed disagree: position advances {distance!r} m but the "
             f"integral of speed over time is {integral!r} m"
         )
+    require_positive("track", track)
+    return _wheel_inputs(
+        t, pos, v, road_class=road_class, seed=seed, convention=conv, wheelbase=wheelbase, band=band,
+        delays=delays, paper_f0=paper_f0, waviness=waviness, amplitudes=amplitudes,
+    )
+
+
+def _wheel_inputs(time, position, speed, *, road_class="C", seed=0, convention="physical", wheelbase=2.337,
+                  band=RoadBand(), delays=(0.0, 0.1, 0.2, 0.3), paper_f0=0.0628, waviness=2.0,
+                  amplitudes="random", out=None):
+    """:func:`wheel_inputs` without the checks of the time series against each other.
+
+    For callers whose ``time``, ``position`` and ``speed`` are consistent by
+    construction (:func:`ehsa.simulate.simulate` samples them from a
+    validated :class:`~ehsa.cycles.DrivingCycle` on an increasing grid); the
+    scalar arguments and the aliasing limit are still checked. ``out``, an
+    ``(m, 4)`` float64 array (or a column slice of a wider one), receives the
+    heights.
+    """
+    conv = require_choice("convention", convention, CONVENTIONS)
     rc = _road_class_arg(road_class)
     _check_seed(seed)
     require_positive("wheelbase", wheelbase)
-    require_positive("track", track)
     _check_band(band)
     require_positive("waviness", waviness)
     if conv == "physical":
-        return _physical_inputs(pos, rc, seed, float(wheelbase), band, float(waviness), amplitudes)
+        return _physical_inputs(position, rc, seed, float(wheelbase), band, float(waviness), amplitudes, out)
     _check_paper_waviness(waviness)
     d = _check_delays(delays)
     f0 = require_positive("paper_f0", paper_f0)
-    return _paper_inputs(t, v, rc, seed, d, f0)
+    r = _paper_inputs(time, speed, rc, seed, d, f0)
+    if out is None:
+        return r
+    out[...] = r
+    return out
 
 
-def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes):
+def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes, out=None):
     require_choice("amplitudes", amplitudes, AMPLITUDE_MODES)
     step = np.diff(pos)
     limit = 0.5 / band.n_max
@@ -887,16 +933,35 @@ def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes):
             f"1/(2 n_max)={limit!r} m (aliasing); refine the time step or lower band.n_max"
         )
     s = pos - pos[0]
+    front = s + wheelbase
     length = float(s[-1]) + wheelbase
-    left_ss, right_ss = _children(seed, 2)
-    out = np.empty((pos.size, 4))
-    for col, ss in ((0, left_ss), (1, right_ss)):
-        prof = generate_profile(
-            length, rc, ss, band, waviness=waviness, amplitudes=amplitudes
-        )
-        out[:, col] = prof.height_at(s + wheelbase)
-        out[:, col + 2] = prof.height_at(s)
+    out = np.empty((pos.size, 4)) if out is None else out
+
+    def track(col, ss):
+        prof = generate_profile(length, rc, ss, band, waviness=waviness, amplitudes=amplitudes)
+        # s and front lie in [0, length] by construction (height_at's checks are not needed)
+        _interp_uniform(prof.height, float(prof.dx), front, out[:, col])
+        _interp_uniform(prof.height, float(prof.dx), s, out[:, col + 2])
+
+    # The two tracks are independent (their own child seeds), so they can be
+    # synthesised side by side: numpy's generator, scipy's FFT and the
+    # interpolation kernel release the GIL. The result does not depend on it.
+    _run_both(track, enumerate(_children(seed, 2)))
     return out
+
+
+def _run_both(fn, args) -> None:
+    """``fn(*a)`` for each ``a`` in ``args``: in two threads when numba may use two or more."""
+    args = list(args)
+    if numba.get_num_threads() < 2 or len(args) < 2:
+        for a in args:
+            fn(*a)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=len(args)) as pool:
+        for f in [pool.submit(fn, *a) for a in args]:
+            f.result()
 
 
 def _paper_inputs(t, v, rc, seed, delays, f0):

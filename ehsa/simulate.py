@@ -32,7 +32,7 @@ import pandas as pd
 
 from . import lti
 from .model import Model, assemble
-from .road import RoadBand, wheel_inputs
+from .road import RoadBand, _wheel_inputs, wheel_inputs
 from .vehicle import FullCar
 
 __all__ = ["DEFAULT_SAMPLE_RATE", "SimulationResult", "simulate", "road_inputs_for"]
@@ -51,8 +51,7 @@ def road_inputs_for(vehicle, cycle, time, *, road_class="C", seed=0, wheel_input
     For a quarter car the front-left wheel input of the same convention is used.
     """
     band = RoadBand() if band is None else band
-    position = cycle.position_at(time)
-    speed = cycle.speed_at(time)
+    speed, position, _ = cycle.kinematics_at(time)
     if isinstance(vehicle, FullCar):
         kw = dict(wheelbase=vehicle.wheelbase, track=vehicle.track)
     else:
@@ -458,18 +457,28 @@ def simulate(
     disc = lti.discretize_foh(model.A, model.B, np.eye(nx), np.zeros((nx, model.B.shape[1])), dt)
     n = int(np.floor(cycle.duration * sample_rate + 1e-9)) + 1
     t = cycle.time[0] + dt * np.arange(n)
-    position = cycle.position_at(t)
-    speed = cycle.speed_at(t)
+    speed, position, accel = cycle.kinematics_at(t)
+    ncorner = len(model.corners)
+    full = isinstance(vehicle, FullCar)
+    # inputs: road heights under each tyre, then (full car) the cycle's acceleration,
+    # written in place into one (N, m) array
+    u = np.empty((n, ncorner + 1 if full else ncorner))
     if road is None:
-        r = road_inputs_for(vehicle, cycle, t, road_class=road_class, seed=seed, wheel_input=wheel_input, band=band)
+        band = RoadBand() if band is None else band
+        kw = dict(wheelbase=vehicle.wheelbase) if full else {}
+        if full:
+            _wheel_inputs(t, position, speed, road_class=road_class, seed=seed, convention=wheel_input,
+                          band=band, out=u[:, :ncorner], **kw)
+        else:  # the front-left input of the same convention
+            u[:, 0] = _wheel_inputs(t, position, speed, road_class=road_class, seed=seed,
+                                    convention=wheel_input, band=band)[:, 0]
     else:
         r = np.asarray(road, dtype=float)
-        if r.shape != (n, len(model.corners)):
-            raise ValueError(f"road must have shape {(n, len(model.corners))}, got {r.shape}")
-    if isinstance(vehicle, FullCar):
-        u = np.column_stack([r, cycle.acceleration_at(t)])
-    else:
-        u = r
+        if r.shape != (n, ncorner):
+            raise ValueError(f"road must have shape {(n, ncorner)}, got {r.shape}")
+        u[:, :ncorner] = r
+    if full:
+        u[:, ncorner] = accel
     x0 = model.equilibrium(u[0])
     xs, x = lti.propagate(disc, u, x0, return_final_state=True)
     meta = dict(

@@ -342,6 +342,27 @@ def test_position_is_the_integral_of_the_speed(name):
     np.testing.assert_allclose(c.acceleration_at(c.time), c.acceleration)
 
 
+@pytest.mark.parametrize("name", ["wltc_class3b", "us06", "toy"])
+def test_kinematics_at_equals_the_separate_evaluations(name, toy):
+    """One compiled walk gives exactly speed_at, position_at and acceleration_at."""
+    c = toy if name == "toy" else load_cycle(name)
+    t = np.concatenate([np.linspace(c.time[0], c.time[-1], 20_011), c.time, c.time[:1], c.time[-1:]])
+    t.sort()
+    v, s, a = c.kinematics_at(t)
+    assert np.array_equal(v, c.speed_at(t))
+    assert np.array_equal(s, c.position_at(t))
+    assert np.array_equal(a, c.acceleration_at(t))
+
+
+def test_kinematics_at_refuses_unsorted_or_outside_times(toy):
+    with pytest.raises(ValueError, match="non-decreasing"):
+        toy.kinematics_at([0.0, 2.0, 1.0])
+    with pytest.raises(ValueError, match="within the cycle"):
+        toy.kinematics_at([toy.time[-1] + 1.0])
+    with pytest.raises(ValueError, match="1-D"):
+        toy.kinematics_at(np.zeros((2, 2)))
+
+
 def test_evaluation_outside_the_cycle_raises(toy):
     for f in (toy.speed_at, toy.position_at, toy.acceleration_at, toy.moving_at):
         with pytest.raises(ValueError, match="t must lie within"):

@@ -257,6 +257,51 @@ def test_profile_grid_and_interpolation():
         p.height[0] = 1.0  # read-only
 
 
+@pytest.mark.parametrize("amplitudes", ["random", "deterministic"])
+def test_profile_is_the_documented_harmonic_sum(amplitudes):
+    """h(x_j) = sum_k A_k cos(2 pi n_k x_j + phi_k), bin powers by quadrature of the ISO PSD.
+
+    Independent of the FFT: the draws of ``default_rng(seed)`` (full-length
+    arrays of N//2 + 1), each bin's power integrated numerically over
+    ``[n_k - dn/2, n_k + dn/2]`` within the band, the sum evaluated directly.
+    """
+    b = RoadBand()
+    p = generate_profile(60.0, "C", seed=5, amplitudes=amplitudes)
+    n_fft = int(round(p.period / p.dx))
+    nfreq = n_fft // 2 + 1
+    dn = 1.0 / p.period
+    rng = np.random.default_rng(5)
+    draws = rng.standard_normal((2, nfreq)) if amplitudes == "random" else rng.uniform(0.0, 2 * np.pi, nfreq)
+    ks = np.arange(1, nfreq - 1)
+    ks = ks[((ks + 0.5) * dn > b.n_min) & ((ks - 0.5) * dn < b.n_max)]
+    power = np.array([
+        integrate.quad(iso8608_psd, max((k - 0.5) * dn, b.n_min), min((k + 0.5) * dn, b.n_max))[0]
+        for k in ks
+    ])
+    if amplitudes == "random":
+        c = np.sqrt(power) * (draws[0, ks] + 1j * draws[1, ks])
+    else:
+        c = np.sqrt(2 * power) * np.exp(1j * draws[ks])
+    j = np.arange(0, p.x.size, 97)
+    expected = (c[None, :] * np.exp(2j * np.pi * np.outer(p.x[j], ks * dn))).real.sum(axis=1)
+    np.testing.assert_allclose(p.height[j], expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+def test_wheel_inputs_do_not_depend_on_the_thread_count():
+    """The two tracks are synthesised in two threads when numba has two: same heights with one."""
+    numba = pytest.importorskip("numba")
+    t, pos, v = _stop_cycle(0.01)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = wheel_inputs(t, pos, v, seed=2)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = wheel_inputs(t, pos, v, seed=2)
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, two)
+
+
 def test_profile_reproducible_and_seed_dependent():
     a = generate_profile(500.0, "C", seed=7)
     b = generate_profile(500.0, "C", seed=7)
