@@ -577,28 +577,61 @@ class RoadProfile:
         return out.reshape(x.shape)
 
 
-@numba.njit(cache=True, nogil=True)
-def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
-    """Linear interpolation on the uniform grid ``k dx``; exact at grid points.
+@numba.njit(cache=True, nogil=True, inline="always")
+def _lerp(h, inv_dx, x):  # pragma: no cover - compiled
+    """Linear interpolation of ``h`` on the uniform grid ``k dx`` at ``x``; exact at grid points.
 
-    ``x / dx`` within 1e-9 of an integer snaps to that grid point (rounding of
-    ``k dx / dx``), so grid values are reproduced bit for bit; ``x`` at the
-    last grid point uses the last interval with weight 1.
+    ``x / dx`` (evaluated as ``x * inv_dx``, ``inv_dx = 1/dx``) within 1e-9 of
+    an integer snaps to that grid point (rounding of ``k dx / dx``), so grid
+    values are reproduced bit for bit; ``x`` at the last grid point uses the
+    last interval with weight 1.
     """
     last = h.size - 1
+    u = x * inv_dx
+    r = np.rint(u)
+    if abs(u - r) < 1e-9:
+        k = int(r)
+        frac = 0.0
+    else:
+        k = int(np.floor(u))
+        frac = u - k
+    if k >= last:
+        k = last - 1
+        frac = 1.0
+    return h[k] * (1.0 - frac) + h[k + 1] * frac
+
+
+@numba.njit(cache=True, nogil=True)
+def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
+    """``out[i] = _lerp(h, 1/dx, x[i])``."""
+    inv_dx = 1.0 / dx
     for i in range(x.size):
-        u = x[i] / dx
-        r = np.rint(u)
-        if abs(u - r) < 1e-9:
-            k = int(r)
-            frac = 0.0
-        else:
-            k = int(np.floor(u))
-            frac = u - k
-        if k >= last:
-            k = last - 1
-            frac = 1.0
-        out[i] = h[k] * (1.0 - frac) + h[k + 1] * frac
+        out[i] = _lerp(h, inv_dx, x[i])
+
+
+@numba.njit(cache=True, nogil=True)
+def _interp_axles(h, dx, pos, wheelbase, front, rear):  # pragma: no cover - compiled
+    """Heights under the front (``s + wheelbase``) and rear (``s``) wheel, ``s = pos - pos[0]``.
+
+    One pass over ``pos`` for both axles, the arithmetic of :func:`_interp_uniform`.
+    """
+    p0 = pos[0]
+    inv_dx = 1.0 / dx
+    for i in range(pos.size):
+        s = pos[i] - p0
+        front[i] = _lerp(h, inv_dx, s + wheelbase)
+        rear[i] = _lerp(h, inv_dx, s)
+
+
+@numba.njit(cache=True, nogil=True)
+def _max_step(pos):  # pragma: no cover - compiled
+    """``max(diff(pos))`` without the temporary (-inf for fewer than 2 samples)."""
+    m = -np.inf
+    for i in range(pos.size - 1):
+        d = pos[i + 1] - pos[i]
+        if d > m:
+            m = d
+    return m
 
 
 def generate_profile(
@@ -661,8 +694,12 @@ def generate_profile(
     ``P_k = integral G_d(n) dn`` over ``[n_k - dn/2, n_k + dn/2]``
     intersected with the band (``dn = 1/P``), so the expected mean square
     equals :func:`band_variance` exactly whatever ``P``. The DC and Nyquist
-    coefficients are zero. Random draws (arrays of fixed size ``N//2 + 1``)
-    come from ``numpy.random.default_rng(seed)``.
+    coefficients are zero. Random draws come from
+    ``numpy.random.default_rng(seed)``, only for the harmonics that carry
+    power (the bins whose interval meets the band, in increasing frequency:
+    about 1/8 of the ``N//2 + 1`` bins with the default ``dx``): a
+    ``(2, nb)`` array of standard normals (``"random"``), or ``nb`` uniform
+    phases (``"deterministic"``).
     """
     L = require_positive("length", length)
     rc = _road_class_arg(road_class)
@@ -679,11 +716,7 @@ def generate_profile(
                 f"dx={dx!r} m puts the spatial Nyquist frequency 1/(2 dx)={0.5 / dx!r} "
                 f"cycles/m at or below n_max={band.n_max!r}; use dx < {0.5 / band.n_max!r}"
             )
-    m = int(math.ceil(L / dx))
-    n_fft = max(m + 1, int(math.ceil(_MIN_PERIOD_LONGEST_WAVELENGTHS / (band.n_min * dx))))
-    n_fft = scipy.fft.next_fast_len(n_fft, real=True)
-    period = n_fft * dx
-    height = _synthesize(n_fft, dx, m + 1, rc.gd_n0, w, band, mode, np.random.default_rng(seed))
+    height, period = _profile_heights(L, rc, seed, band, dx, w, mode)
     return RoadProfile._trusted(
         height=height,
         road_class=rc,
@@ -696,19 +729,30 @@ def generate_profile(
     )
 
 
+def _profile_heights(length, rc, seed, band, dx, w, mode):
+    """Heights of :func:`generate_profile` on ``k dx``, ``k = 0 … ceil(length/dx)``, and the period (m).
+
+    Arguments already validated.
+    """
+    m = int(math.ceil(length / dx))
+    n_fft = max(m + 1, int(math.ceil(_MIN_PERIOD_LONGEST_WAVELENGTHS / (band.n_min * dx))))
+    n_fft = scipy.fft.next_fast_len(n_fft, real=True)
+    height = _synthesize(n_fft, dx, m + 1, rc.gd_n0, w, band, mode, np.random.default_rng(seed))
+    return height, n_fft * dx
+
+
 def _synthesize(n_fft, dx, n_out, gd_n0, w, band, mode, rng):
     """The first ``n_out`` samples of one spectral synthesis (see :func:`generate_profile`).
 
     Only the bins whose interval ``[n_k - dn/2, n_k + dn/2]`` meets the band
-    carry power (about 1/8 of them with the default ``dx``): their powers are
-    computed, the others are left at zero. The random draws are those of the
-    full-length arrays (``N//2 + 1`` per draw), whatever the band.
+    carry power; they alone get random draws and a power, the other
+    coefficients stay zero.
     """
     dn = 1.0 / (n_fft * dx)
     nfreq = n_fft // 2 + 1
-    # bins k with (k + 1/2) dn > n_min and (k - 1/2) dn < n_max (others: zero power)
-    k0 = max(1, int(math.floor(band.n_min / dn - 0.5)))
-    k1 = min(nfreq - (2 if n_fft % 2 == 0 else 1), int(math.ceil(band.n_max / dn + 0.5)))
+    # bins k with (k + 1/2) dn > n_min and (k - 1/2) dn < n_max, without DC and Nyquist
+    k0 = max(1, int(math.floor(band.n_min / dn - 0.5)) + 1)
+    k1 = min(nfreq - (2 if n_fft % 2 == 0 else 1), int(math.ceil(band.n_max / dn + 0.5)) - 1)
     k = np.arange(k0, k1 + 1, dtype=float)
     lo = np.clip((k - 0.5) * dn, band.n_min, band.n_max)
     hi = np.clip((k + 0.5) * dn, band.n_min, band.n_max)
@@ -719,12 +763,12 @@ def _synthesize(n_fft, dx, n_out, gd_n0, w, band, mode, rng):
     coef = np.zeros(nfreq, dtype=complex)
     band_coef = coef[k0 : k1 + 1]
     if mode == "random":
-        xi = rng.standard_normal((2, nfreq))
+        xi = rng.standard_normal((2, k.size))
         amp = np.sqrt(power) * (n_fft / 2.0)
-        np.multiply(amp, xi[0, k0 : k1 + 1], out=band_coef.real)
-        np.multiply(amp, xi[1, k0 : k1 + 1], out=band_coef.imag)
+        np.multiply(amp, xi[0], out=band_coef.real)
+        np.multiply(amp, xi[1], out=band_coef.imag)
     else:
-        phi = rng.uniform(0.0, 2.0 * np.pi, nfreq)[k0 : k1 + 1]
+        phi = rng.uniform(0.0, 2.0 * np.pi, k.size)
         band_coef[:] = (np.sqrt(2.0 * power) * (n_fft / 2.0)) * np.exp(1j * phi)
     return scipy.fft.irfft(coef, n=n_fft, overwrite_x=True)[:n_out]
 
@@ -923,25 +967,27 @@ def _wheel_inputs(time, position, speed, *, road_class="C", seed=0, convention="
 
 def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes, out=None):
     require_choice("amplitudes", amplitudes, AMPLITUDE_MODES)
-    step = np.diff(pos)
+    pos = np.ascontiguousarray(pos, dtype=float)
     limit = 0.5 / band.n_max
-    if step.max() > limit:
+    if _max_step(pos) > limit:
+        step = np.diff(pos)
         i = int(np.argmax(step))
         raise ValueError(
             f"time grid too coarse for the road band: the vehicle advances {step[i]!r} m "
             f"between samples {i} and {i + 1}, more than half the shortest wavelength "
             f"1/(2 n_max)={limit!r} m (aliasing); refine the time step or lower band.n_max"
         )
-    s = pos - pos[0]
-    front = s + wheelbase
-    length = float(s[-1]) + wheelbase
+    length = float(pos[-1] - pos[0]) + wheelbase
     out = np.empty((pos.size, 4)) if out is None else out
 
+    dx = _DX_PER_SHORTEST_WAVELENGTH / band.n_max  # generate_profile's default
+
     def track(col, ss):
-        prof = generate_profile(length, rc, ss, band, waviness=waviness, amplitudes=amplitudes)
-        # s and front lie in [0, length] by construction (height_at's checks are not needed)
-        _interp_uniform(prof.height, float(prof.dx), front, out[:, col])
-        _interp_uniform(prof.height, float(prof.dx), s, out[:, col + 2])
+        # the heights of generate_profile(length, rc, ss, band, ...), without the RoadProfile
+        height, _ = _profile_heights(length, rc, ss, band, dx, waviness, amplitudes)
+        # front wheel at s + wheelbase, rear at s = pos - pos[0]: both in [0, length]
+        # by construction (height_at's checks are not needed)
+        _interp_axles(height, dx, pos, wheelbase, out[:, col], out[:, col + 2])
 
     # The two tracks are independent (their own child seeds), so they can be
     # synthesised side by side: numpy's generator, scipy's FFT and the

@@ -261,27 +261,28 @@ def test_profile_grid_and_interpolation():
 def test_profile_is_the_documented_harmonic_sum(amplitudes):
     """h(x_j) = sum_k A_k cos(2 pi n_k x_j + phi_k), bin powers by quadrature of the ISO PSD.
 
-    Independent of the FFT: the draws of ``default_rng(seed)`` (full-length
-    arrays of N//2 + 1), each bin's power integrated numerically over
-    ``[n_k - dn/2, n_k + dn/2]`` within the band, the sum evaluated directly.
+    Independent of the FFT: the draws of ``default_rng(seed)``, one per
+    harmonic whose bin meets the band (selected here by testing every bin),
+    each bin's power integrated numerically over ``[n_k - dn/2, n_k + dn/2]``
+    within the band, the sum evaluated directly.
     """
     b = RoadBand()
     p = generate_profile(60.0, "C", seed=5, amplitudes=amplitudes)
     n_fft = int(round(p.period / p.dx))
-    nfreq = n_fft // 2 + 1
     dn = 1.0 / p.period
-    rng = np.random.default_rng(5)
-    draws = rng.standard_normal((2, nfreq)) if amplitudes == "random" else rng.uniform(0.0, 2 * np.pi, nfreq)
-    ks = np.arange(1, nfreq - 1)
+    ks = np.arange(1, n_fft // 2)
     ks = ks[((ks + 0.5) * dn > b.n_min) & ((ks - 0.5) * dn < b.n_max)]
+    assert ks[0] * dn < b.n_min and ks[-1] * dn > b.n_max  # both edge bins straddle the band's limits
+    rng = np.random.default_rng(5)
+    draws = rng.standard_normal((2, ks.size)) if amplitudes == "random" else rng.uniform(0.0, 2 * np.pi, ks.size)
     power = np.array([
         integrate.quad(iso8608_psd, max((k - 0.5) * dn, b.n_min), min((k + 0.5) * dn, b.n_max))[0]
         for k in ks
     ])
     if amplitudes == "random":
-        c = np.sqrt(power) * (draws[0, ks] + 1j * draws[1, ks])
+        c = np.sqrt(power) * (draws[0] + 1j * draws[1])
     else:
-        c = np.sqrt(2 * power) * np.exp(1j * draws[ks])
+        c = np.sqrt(2 * power) * np.exp(1j * draws)
     j = np.arange(0, p.x.size, 97)
     expected = (c[None, :] * np.exp(2j * np.pi * np.outer(p.x[j], ks * dn))).real.sum(axis=1)
     np.testing.assert_allclose(p.height[j], expected, rtol=0, atol=1e-9 * np.abs(expected).max())
