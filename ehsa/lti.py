@@ -108,10 +108,15 @@ of CPU spent spinning while the caller sleeps; none after
 propagation started within that window loses part of a core: median 119 ms
 right after :func:`discretize_foh` vs 98 ms with the discretization reused
 (same script, N = 900 000), and 93 vs 92 ms with ``OPENBLAS_NUM_THREADS=1``.
-The BLAS calls made by the kernels are below OpenBLAS's threading
-threshold, so single-threaded BLAS costs this module nothing; setting
-``OPENBLAS_NUM_THREADS=1`` (or ``threadpoolctl``) for simulation runs is
-the remedy, left to the caller because it is process-wide.  The full-state
+The spin comes from the triangular solves that end ``expm``
+(``scipy.linalg.lu_factor`` alone leaves none, ``scipy.linalg.solve`` does).
+:func:`discretize_foh` therefore evaluates ``expm`` with the BLAS libraries
+limited to one thread (``threadpoolctl``, for the ≈ 0.5 ms of the call): it
+then leaves no spinning thread behind.  The BLAS calls made by the kernels
+are below OpenBLAS's threading threshold, so single-threaded BLAS costs
+this module nothing; a caller's own large products (e.g. ``lsim``'s) still
+wake the threads, and ``OPENBLAS_NUM_THREADS=1`` silences them for a whole
+process.  The full-state
 fallback is ≈ 1.7× slower than the modal form.  Side by side
 (``benchmarks/bench_lti.py --blas-threads 1``, no other load): ``y`` for
 N = 900 000 in 93 ms against lsim's 5.07 s (55×); with other engineers'
@@ -478,6 +483,27 @@ def _cT(M: np.ndarray) -> np.ndarray:
     return out
 
 
+@functools.cache
+def _blas_controller():
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+def _expm_one_blas_thread(M: np.ndarray) -> np.ndarray:
+    """:func:`scipy.linalg.expm` with the BLAS libraries limited to one thread for the call.
+
+    ``expm`` ends with a linear solve whose triangular solves wake
+    OpenBLAS's threads, which then busy-wait ≈ 0.1 s of CPU after the call
+    returns, even for an 8×8 matrix: right before a two-thread propagation
+    they take a core from it. One thread costs the small matrices of a
+    vehicle model nothing. The limit is process-wide for the duration of the
+    call (≈ 0.5 ms) and restored afterwards.
+    """
+    with _blas_controller().limit(limits=1, user_api="blas"):
+        return scipy.linalg.expm(M)
+
+
 def discretize_foh(A, B, C, D, dt) -> DiscreteFOH:
     """Exact first-order-hold discretization, identical to ``scipy.signal.lsim``'s.
 
@@ -519,7 +545,7 @@ def discretize_foh(A, B, C, D, dt) -> DiscreteFOH:
             np.zeros((m, n + 2 * m)),
         ]
     )
-    expMT = scipy.linalg.expm(M.T)
+    expMT = _expm_one_blas_thread(M.T)
     Phi = expMT[:n, :n].T
     Gamma1 = expMT[n + m :, :n].T
     Gamma0 = expMT[n : n + m, :n].T - Gamma1
@@ -804,7 +830,9 @@ def propagate(
     N = u.shape[0]
     if N == 0:
         raise ValueError("u has no samples")
-    if not np.all(np.isfinite(u)):
+    # a finite sum proves every sample finite (any inf or nan makes it inf or nan);
+    # only then is the elementwise search needed
+    if not np.isfinite(np.sum(u)) and not np.all(np.isfinite(u)):
         k = int(np.argwhere(~np.isfinite(u))[0, 0])
         raise ValueError(f"u must be finite, but row {k} is {u[k]!r}")
     u = np.ascontiguousarray(u).view()
