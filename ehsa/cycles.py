@@ -350,7 +350,8 @@ class DrivingCycle:
         tt = self._times(t)
         return np.asarray(self._accel[self._interval(tt)])
 
-    def kinematics_at(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def kinematics_at(self, t: Any, *, acceleration_out: np.ndarray | None = None
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Speed (m/s), position (m) and acceleration (m/s²) at times ``t`` (s) in one pass.
 
         The values of :meth:`speed_at`, :meth:`position_at` and
@@ -364,6 +365,10 @@ class DrivingCycle:
         t : array_like, 1-D
             Non-decreasing times within ``[time[0], time[-1]]``.
 
+        acceleration_out : numpy.ndarray, optional
+            Float64 array of ``t``'s length (e.g. a column of a simulation's
+            input matrix) to write the acceleration into; it is returned.
+
         Returns
         -------
         speed, position, acceleration : numpy.ndarray
@@ -373,11 +378,17 @@ class DrivingCycle:
         if tt.ndim != 1:
             raise ValueError(f"t must be 1-D, got shape {tt.shape}")
         tt = np.ascontiguousarray(tt)
-        out = np.empty((3, tt.size))
-        k = _walk_kinematics(self.time, self.speed, self._dist, self._accel, tt, out)
+        speed, position = np.empty(tt.size), np.empty(tt.size)
+        if acceleration_out is None:
+            accel = np.empty(tt.size)
+        else:
+            accel = acceleration_out
+            if not isinstance(accel, np.ndarray) or accel.dtype != np.float64 or accel.shape != tt.shape:
+                raise ValueError(f"acceleration_out must be a float64 array of shape {tt.shape}")
+        k = _walk_kinematics(self.time, self.speed, self._dist, self._accel, tt, speed, position, accel)
         if k >= 0:
             raise ValueError(f"t must be non-decreasing; t[{k}]={tt[k]!r} > t[{k + 1}]={tt[k + 1]!r}")
-        return out[0], out[1], out[2]
+        return speed, position, accel
 
     def moving_at(self, t: Any) -> np.ndarray:
         """``speed_at(t) > MOVING_SPEED_TOLERANCE`` (1e-9 m/s), boolean."""
@@ -485,8 +496,8 @@ class DrivingCycle:
 
 
 @numba.njit(cache=True, nogil=True)
-def _walk_kinematics(time, speed, dist, accel, t, out):  # pragma: no cover - compiled
-    """Fill ``out[0:3]`` with speed, position, acceleration at sorted ``t``.
+def _walk_kinematics(time, speed, dist, accel, t, v_out, s_out, a_out):  # pragma: no cover - compiled
+    """Fill ``v_out``, ``s_out``, ``a_out`` with speed, position, acceleration at sorted ``t``.
 
     Interval ``i`` of ``t[k]`` is that of :meth:`DrivingCycle._interval`
     (the last ``i`` with ``time[i] <= t[k]``, at most ``len(time) - 2``); the
@@ -503,11 +514,11 @@ def _walk_kinematics(time, speed, dist, accel, t, out):  # pragma: no cover - co
             i += 1
         h = tk - time[i]
         if tk == time[i + 1]:
-            out[0, k] = speed[i + 1]
+            v_out[k] = speed[i + 1]
         else:  # accel[i] is numpy.interp's slope, computed the same way
-            out[0, k] = accel[i] * h + speed[i]
-        out[1, k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
-        out[2, k] = accel[i]
+            v_out[k] = accel[i] * h + speed[i]
+        s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
+        a_out[k] = accel[i]
     return -1
 
 

@@ -449,20 +449,18 @@ def simulate(
         raise ValueError(f"sample_rate must be positive, got {sample_rate!r}")
     model = assemble(vehicle, harvesters, pitch_from_acceleration=pitch_from_acceleration)
     dt = 1.0 / float(sample_rate)
-    # Discretize first: propagate the states only (outputs are derived on demand: p ~ 50
-    # outputs would cost three times the state recursion in time and memory). Doing it
-    # before the road lets OpenBLAS's threads, which spin ~0.1 s after expm, go idle
-    # before the two-core propagation starts (see ehsa.lti).
+    # Propagate the states only (outputs are derived on demand: p ~ 50 outputs would
+    # cost three times the state recursion in time and memory).
     nx = model.A.shape[0]
     disc = lti.discretize_foh(model.A, model.B, np.eye(nx), np.zeros((nx, model.B.shape[1])), dt)
     n = int(np.floor(cycle.duration * sample_rate + 1e-9)) + 1
     t = cycle.time[0] + dt * np.arange(n)
-    speed, position, accel = cycle.kinematics_at(t)
     ncorner = len(model.corners)
     full = isinstance(vehicle, FullCar)
     # inputs: road heights under each tyre, then (full car) the cycle's acceleration,
     # written in place into one (N, m) array
     u = np.empty((n, ncorner + 1 if full else ncorner))
+    speed, position, _ = cycle.kinematics_at(t, acceleration_out=u[:, ncorner] if full else None)
     if road is None:
         band = RoadBand() if band is None else band
         kw = dict(wheelbase=vehicle.wheelbase) if full else {}
@@ -477,8 +475,6 @@ def simulate(
         if r.shape != (n, ncorner):
             raise ValueError(f"road must have shape {(n, ncorner)}, got {r.shape}")
         u[:, :ncorner] = r
-    if full:
-        u[:, ncorner] = accel
     x0 = model.equilibrium(u[0])
     xs, x = lti.propagate(disc, u, x0, return_final_state=True)
     meta = dict(
