@@ -77,8 +77,21 @@ cores.  What was measured (``benchmarks/bench_lti.py`` and ad-hoc scripts):
     chunks) re-propagates every chunk from its true start state and writes
     its rows of ``y`` (and ``x``).  The chunk length depends on N only, so
     the result is bit-identical for any number of threads.
+(d) *One pass plus free responses* (modal form, when the model's modes
+    decay fast enough).  The record is cut into 8 chunks (a function of N
+    only).  One parallel pass propagates chunk 0 from ξ0 and every other
+    chunk from a zero state, writing all rows; the true start states follow
+    sequentially as in (c) (``s_1 = e_0``, ``s_{c+1} = Λ^L s_c + e_c``); a
+    second, short parallel pass adds the free response ``Λ^j s_c`` of each
+    chunk's true start state to its first ``H`` rows, where ``H`` is the
+    decay horizon after which every mode's free response is below 1e-22 of
+    where it started (``max |λ|^H ≤ 1e-22``).  Exact by linearity up to
+    that neglected 1e-22; used when ``4 H`` fits in a chunk (the Twizy
+    models: H ≈ 6 600–7 700 samples at 500 Hz, ≈ 13–15 s, against chunks
+    of 112 500 samples for the WLTC), otherwise (c).  It saves pass 1 of
+    (c): ≈ 20 % of the propagation.
 
-Chosen: (b) + (c), with (a) as the fallback, and with the per-sample work
+Chosen: (b) + (d), else (b) + (c), with (a) as the fallback, and with the per-sample work
 arranged for speed: within a chunk, blocks of 128 samples; the forcing of a
 block is one small BLAS product ``U_blk @ Hsᵀ``; the numba loop performs only
 the recursion, writing rows ``[ξ_k, u_k]`` into an L1-resident buffer; the
@@ -135,6 +148,7 @@ Examples
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numba
@@ -683,8 +697,45 @@ def _chunks(HsT, lam_r, sig, om, PhiT, modal, MyT, MxT, outputs, want_x, u, star
                     np.dot(S[:nb], MxT, x[k0:k1])
                 if k1 == N:
                     last[:] = S[nb - 1]
-        if not outputs:
-            ends[c] = st
+        ends[c] = st
+
+
+@numba.njit(cache=True, boundscheck=False, fastmath=_FM, parallel=True)
+def _free_corrections(lam_r, sig, om, MyT, MxT, want_x, starts, N, S, H, y, x, bs):
+    """Add the free response of each chunk's true start state to its first ``H`` rows.
+
+    Chunk c >= 1 was propagated from a zero state; its true start state is
+    ``S[c]``, whose free response ``Λ^j S[c]`` (no input) is added to the
+    outputs of its rows ``starts[c] + j``, ``j < H``, through the ξ-rows of
+    ``MyT`` (and ``MxT``). Beyond ``H`` it is below 1e-22 of ``S[c]``.
+    """
+    n = S.shape[1]
+    nchunk = starts.shape[0]
+    nr = lam_r.shape[0]
+    nc = sig.shape[0]
+    for c in numba.prange(1, nchunk):
+        st = S[c].copy()
+        Z = np.empty((bs, n))
+        lo = starts[c]
+        hi = min(lo + H, starts[c + 1] if c + 1 < nchunk else N)
+        for k0 in range(lo, hi, bs):
+            k1 = min(hi, k0 + bs)
+            nb = k1 - k0
+            for r in range(nb):
+                for j in range(n):
+                    Z[r, j] = st[j]
+                for j in range(nr):
+                    st[j] = lam_r[j] * st[j]
+                for q in range(nc):
+                    ia = nr + q
+                    ib = nr + nc + q
+                    a = st[ia]
+                    b = st[ib]
+                    st[ia] = sig[q] * a + om[q] * b
+                    st[ib] = sig[q] * b - om[q] * a
+            y[k0:k1] += np.dot(Z[:nb], MyT[:n])
+            if want_x:
+                x[k0:k1] += np.dot(Z[:nb], MxT[:n])
 
 
 # --------------------------------------------------------------------------- propagation
@@ -698,6 +749,40 @@ _MIN_CHUNK = 4096
 
 def _chunk_length(N: int) -> int:
     return int(min(_CHUNK, max(_MIN_CHUNK, -(-N // 8))))
+
+
+#: One-pass scheme (modal form): the record is cut into _ONE_PASS_CHUNKS
+#: chunks (a function of N only), each propagated once from its start state
+#: (zero for all but the first), then corrected by the free response of its
+#: true start state over the decay horizon. Used when that horizon is at most
+#: 1/_ONE_PASS_MIN_RATIO of a chunk; otherwise the two-pass scheme.
+_ONE_PASS_CHUNKS = 8
+_ONE_PASS_MIN_RATIO = 4
+#: Neglected free response, relative to the start state it comes from.
+_DECAY_TOL = 1e-22
+
+
+def _decay_horizon(mf: "ModalForm") -> float:
+    """Samples after which every mode's free response is below ``_DECAY_TOL`` (inf if not decaying)."""
+    mags = np.concatenate([np.abs(mf.lam_real), np.hypot(mf.sigma, mf.omega)])
+    r = float(mags.max()) if mags.size else 0.0
+    if r == 0.0:
+        return 1.0
+    if not r < 1.0:
+        return math.inf
+    return math.ceil(math.log(_DECAY_TOL) / math.log(r))
+
+
+def _modal_power(mf: "ModalForm", v: np.ndarray, k: int) -> np.ndarray:
+    """``Λ^k v`` in modal coordinates (binary powering of each eigenvalue)."""
+    nr, nc = mf.lam_real.size, mf.sigma.size
+    out = np.empty_like(v)
+    out[:nr] = np.array([float(lam) ** k for lam in mf.lam_real]) * v[:nr]
+    mu = np.array([_cpow(complex(a, b), k) for a, b in zip(mf.sigma, mf.omega)], dtype=complex)
+    z = mu * (v[nr : nr + nc] - 1j * v[nr + nc :])  # z = a − i b advances by σ + iω
+    out[nr : nr + nc] = z.real
+    out[nr + nc :] = -z.imag
+    return out
 #: Rows per block inside a chunk: small enough for the block buffers to stay in
 #: L1/L2 and for OpenBLAS to treat each product as a single-thread call.
 _BLOCK = 128
@@ -729,16 +814,8 @@ def _chunk_start_states(disc: DiscreteFOH, modal: bool, ends: np.ndarray, xi0: n
         return st
     if modal:
         mf = disc.modal
-        nr, nc = mf.lam_real.size, mf.sigma.size
-        pr = np.array([float(lam) ** L for lam in mf.lam_real])
-        mu = np.array([_cpow(complex(s, w), L) for s, w in zip(mf.sigma, mf.omega)], dtype=complex)
         for c in range(1, nchunk):
-            prev = st[c - 1]
-            z = mu * (prev[nr : nr + nc] - 1j * prev[nr + nc :])  # z = a − i b advances by σ + iω
-            st[c, :nr] = pr * prev[:nr]
-            st[c, nr : nr + nc] = z.real
-            st[c, nr + nc :] = -z.imag
-            st[c] += ends[c - 1]
+            st[c] = _modal_power(mf, st[c - 1], L) + ends[c - 1]
     else:
         P = np.linalg.matrix_power(disc.Phi, L)
         for c in range(1, nchunk):
@@ -864,17 +941,37 @@ def propagate(
         lam_r = sig = om = _DUMMY_1D
         PhiT = km.PhiT
         xi0 = x0 - km.shift @ u[0]
-    L = _chunk_length(N)
-    starts = np.arange(0, N, L, dtype=np.int64)
     y = np.empty((N, p)) if out is None else out
     x = np.empty((N, n)) if return_states else np.empty((0, n))
     last = np.empty(n + m)
-    ends = np.zeros((starts.size, n))
     args = (km.HsT, lam_r, sig, om, PhiT, modal, km.MyT, km.MxT)
-    if starts.size > 1:
-        _chunks(*args, False, False, u, starts, ends, y, x, ends, last, _BLOCK)
-    st0 = _chunk_start_states(disc, modal, ends, xi0, L)
-    _chunks(*args, True, bool(return_states), u, starts, st0, y, x, ends, last, _BLOCK)
+    horizon = _decay_horizon(disc.modal) if modal else math.inf
+    L = -(-N // _ONE_PASS_CHUNKS)
+    if modal and N >= 2 * _ONE_PASS_CHUNKS and horizon * _ONE_PASS_MIN_RATIO <= L:
+        # one pass from zero start states, then the free response of the true ones
+        starts = np.arange(0, N, L, dtype=np.int64)
+        st0 = np.zeros((starts.size, n))
+        st0[0] = xi0
+        ends = np.empty((starts.size, n))
+        _chunks(*args, True, bool(return_states), u, starts, st0, y, x, ends, last, _BLOCK)
+        # chunk 0 started from ξ0, so its end is already true; the others add Λ^L
+        true = np.empty_like(ends)
+        true[0] = xi0
+        for c in range(1, starts.size):
+            true[c] = ends[c - 1] if c == 1 else _modal_power(disc.modal, true[c - 1], L) + ends[c - 1]
+        _free_corrections(lam_r, sig, om, km.MyT, km.MxT, bool(return_states), starts, N, true,
+                          int(horizon), y, x, _BLOCK)
+        j = N - 1 - int(starts[-1])  # the final sample's offset in the last chunk
+        if starts.size > 1:
+            last[:n] += _modal_power(disc.modal, true[-1], j)
+    else:
+        L = _chunk_length(N)
+        starts = np.arange(0, N, L, dtype=np.int64)
+        ends = np.zeros((starts.size, n))
+        if starts.size > 1:
+            _chunks(*args, False, False, u, starts, ends, y, x, ends, last, _BLOCK)
+        st0 = _chunk_start_states(disc, modal, ends, xi0, L)
+        _chunks(*args, True, bool(return_states), u, starts, st0, y, x, ends, last, _BLOCK)
     result = [y]
     if return_states:
         x[0] = x0  # exact, rather than ξ0 + shift·u0 recomputed

@@ -97,6 +97,53 @@ def test_matches_lsim_foh(n, m, p, N, dt, seed, method):
     assert np.array_equal(propagate(disc, u, x0, method=method), y)
 
 
+def fast_decaying_system(n, m, p, seed):
+    """Random stable system whose slowest mode decays at 20 1/s (no lightly damped pair)."""
+    rng = np.random.default_rng(seed)
+    blocks, k = [np.array([[-7400.0]])], 1
+    while k + 2 <= n:
+        blocks.append(_rot(-rng.uniform(20.0, 60.0), 2 * np.pi * rng.uniform(1.0, 25.0)))
+        k += 2
+    while k < n:
+        blocks.append(np.array([[-rng.uniform(20.0, 100.0)]]))
+        k += 1
+    S = rng.standard_normal((n, n)) + 3.0 * np.eye(n)
+    A = S @ scipy.linalg.block_diag(*blocks) @ np.linalg.inv(S)
+    return A, rng.standard_normal((n, m)), rng.standard_normal((p, n)), 0.1 * rng.standard_normal((p, m))
+
+
+def test_one_pass_scheme_matches_lsim_and_the_two_pass_scheme():
+    """Chunks from zero states plus the free response of their true start states (module notes (c))."""
+    n, m, p, N, dt = 17, 5, 12, 60001, 2e-3
+    A, B, C, D = fast_decaying_system(n, m, p, 8)
+    disc = discretize_foh(A, B, C, D, dt)
+    # the record is long enough for the one-pass scheme with this system
+    assert lti._decay_horizon(disc.modal) * lti._ONE_PASS_MIN_RATIO <= -(-N // lti._ONE_PASS_CHUNKS)
+    t = np.arange(N) * dt
+    u = road_like_input(N, m, 9)
+    x0 = np.random.default_rng(10).standard_normal(n)
+    y_ref, x_ref = lsim_ref(A, B, C, D, t, u, x0)
+    y, x, xf = propagate(disc, u, x0, method="modal", return_states=True, return_final_state=True)
+    assert max_relative_deviation(y, y_ref) < 1e-9
+    assert max_relative_deviation(x, x_ref) < 1e-9
+    np.testing.assert_allclose(xf, x_ref[-1], rtol=1e-9, atol=1e-12 * np.abs(x_ref).max())
+    # the full-state two-pass recursion gives the same, within rounding
+    y_loop = propagate(disc, u, x0, method="loop")
+    assert max_relative_deviation(y, y_loop) < 1e-11
+    # and the chunk boundaries leave no trace: the step from row k to k+1 is the recursion's
+    L = -(-N // lti._ONE_PASS_CHUNKS)
+    k = np.arange(L, N, L)
+    step = x[k - 1] @ disc.Phi.T + u[k - 1] @ disc.Gamma0.T + u[k] @ disc.Gamma1.T
+    np.testing.assert_allclose(x[k], step, rtol=0, atol=1e-11 * np.abs(x).max())
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        y1 = propagate(disc, u, x0, method="modal")
+    finally:
+        numba.set_num_threads(before)
+    np.testing.assert_array_equal(y1, y)
+
+
 def test_the_test_systems_have_the_intended_modes():
     A, *_ = random_stable_system(22, 5, 40, 1)
     lam = np.linalg.eigvals(A)
