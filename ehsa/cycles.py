@@ -85,6 +85,7 @@ __all__ = [
     "list_cycles",
     "load_cycle",
     "load_cycle_csv",
+    "uniform_kinematics",
 ]
 
 #: Speeds at or below this value (m/s) count as standing still in
@@ -520,6 +521,75 @@ def _walk_kinematics(time, speed, dist, accel, t, v_out, s_out, a_out):  # pragm
         s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
         a_out[k] = accel[i]
     return -1
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def _grid_kinematics(time, speed, dist, accel, t0, dt, t_out, v_out, s_out, a_out):  # pragma: no cover
+    """:func:`_walk_kinematics` on the grid ``t0 + dt k`` (also written to ``t_out``), in 8 parallel parts.
+
+    Each part finds its first interval by binary search (the same interval
+    as the walk) and walks from there: the values do not depend on the
+    partition or the thread count.
+    """
+    n = t_out.size
+    last = time.size - 2
+    nparts = 8
+    part = (n + nparts - 1) // nparts
+    for c in numba.prange(nparts):
+        lo = c * part
+        hi = min(n, lo + part)
+        if lo >= hi:
+            continue
+        i = np.searchsorted(time, t0 + dt * lo, side="right") - 1
+        i = min(max(i, 0), last)
+        for k in range(lo, hi):
+            tk = t0 + dt * k
+            t_out[k] = tk
+            while i < last and time[i + 1] <= tk:
+                i += 1
+            h = tk - time[i]
+            if tk == time[i + 1]:
+                v_out[k] = speed[i + 1]
+            else:
+                v_out[k] = accel[i] * h + speed[i]
+            s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
+            a_out[k] = accel[i]
+
+
+def uniform_kinematics(cycle: DrivingCycle, sample_rate: float, *, acceleration_out: np.ndarray | None = None):
+    """The uniform time grid of a simulation and the cycle's kinematics on it, in one parallel pass.
+
+    Parameters
+    ----------
+    cycle : DrivingCycle
+    sample_rate : float
+        Hz; the grid is ``time[0] + k / sample_rate``, ``k = 0 … floor(duration · sample_rate)``.
+    acceleration_out : numpy.ndarray, optional
+        Float64 array of the grid's length (e.g. a column of the input
+        matrix) to write the acceleration into; it is returned.
+
+    Returns
+    -------
+    t, speed, position, acceleration : numpy.ndarray
+        s, m/s, m, m/s²: bit for bit ``time[0] + dt * numpy.arange(n)`` and
+        :meth:`DrivingCycle.kinematics_at` of it.
+    """
+    if not isinstance(cycle, DrivingCycle):
+        raise ValueError(f"cycle must be a DrivingCycle, got {type(cycle).__name__}")
+    fs = float(sample_rate)
+    if not math.isfinite(fs) or fs <= 0:
+        raise ValueError(f"sample_rate must be positive, got {sample_rate!r}")
+    dt = 1.0 / fs
+    n = int(np.floor(cycle.duration * fs + 1e-9)) + 1
+    t, v, s = np.empty(n), np.empty(n), np.empty(n)
+    if acceleration_out is None:
+        a = np.empty(n)
+    else:
+        a = acceleration_out
+        if not isinstance(a, np.ndarray) or a.dtype != np.float64 or a.shape != (n,):
+            raise ValueError(f"acceleration_out must be a float64 array of shape {(n,)}")
+    _grid_kinematics(cycle.time, cycle.speed, cycle._dist, cycle._accel, float(cycle.time[0]), dt, t, v, s, a)
+    return t, v, s, a
 
 
 def characteristics(cycle: DrivingCycle) -> dict[str, float]:

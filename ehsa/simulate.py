@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from . import lti
+from .cycles import uniform_kinematics
 from .model import Model, assemble
 from .road import RoadBand, _wheel_inputs, wheel_inputs
 from .vehicle import FullCar
@@ -454,13 +455,12 @@ def simulate(
     nx = model.A.shape[0]
     disc = lti.discretize_foh(model.A, model.B, np.eye(nx), np.zeros((nx, model.B.shape[1])), dt)
     n = int(np.floor(cycle.duration * sample_rate + 1e-9)) + 1
-    t = cycle.time[0] + dt * np.arange(n)
     ncorner = len(model.corners)
     full = isinstance(vehicle, FullCar)
     # inputs: road heights under each tyre, then (full car) the cycle's acceleration,
     # written in place into one (N, m) array
     u = np.empty((n, ncorner + 1 if full else ncorner))
-    speed, position, _ = cycle.kinematics_at(t, acceleration_out=u[:, ncorner] if full else None)
+    t, speed, position, _ = uniform_kinematics(cycle, sample_rate, acceleration_out=u[:, ncorner] if full else None)
     if road is None:
         band = RoadBand() if band is None else band
         kw = dict(wheelbase=vehicle.wheelbase) if full else {}

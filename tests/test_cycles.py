@@ -50,6 +50,7 @@ from ehsa.cycles import (
     list_cycles,
     load_cycle,
     load_cycle_csv,
+    uniform_kinematics,
 )
 
 MI = 1609.344  # m per international mile
@@ -371,6 +372,29 @@ def test_kinematics_at_writes_the_acceleration_into_a_column(toy):
     v, s, a = toy.kinematics_at(t, acceleration_out=u[:, 2])
     assert a.base is u or a is u[:, 2] or np.shares_memory(a, u)
     assert np.array_equal(u[:, 2], toy.acceleration_at(t)) and np.all(np.isnan(u[:, :2]))
+
+
+@pytest.mark.parametrize("name, fs", [("wltc_class3b", 500.0), ("us06", 333.3), ("toy", 3.0)])
+def test_uniform_kinematics_is_the_grid_and_kinematics_at(name, fs, toy):
+    """The parallel grid walk gives the simulation grid and exactly kinematics_at on it."""
+    c = toy if name == "toy" else load_cycle(name)
+    n = int(np.floor(c.duration * fs + 1e-9)) + 1
+    grid = c.time[0] + (1.0 / fs) * np.arange(n)
+    u = np.zeros((n, 2))
+    t, v, s, a = uniform_kinematics(c, fs, acceleration_out=u[:, 1])
+    assert np.array_equal(t, grid)
+    for got, want in zip((v, s, a), c.kinematics_at(grid)):
+        assert np.array_equal(got, want)
+    assert np.shares_memory(a, u) and np.array_equal(u[:, 1], a)
+
+
+def test_uniform_kinematics_bad_arguments(toy):
+    with pytest.raises(ValueError, match="sample_rate"):
+        uniform_kinematics(toy, 0.0)
+    with pytest.raises(ValueError, match="DrivingCycle"):
+        uniform_kinematics("wltc_class3b", 500.0)
+    with pytest.raises(ValueError, match="acceleration_out"):
+        uniform_kinematics(toy, 1.0, acceleration_out=np.empty(3))
 
 
 def test_evaluation_outside_the_cycle_raises(toy):
