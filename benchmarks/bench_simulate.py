@@ -54,6 +54,7 @@ except ImportError:  # pragma: no cover
 def _median_time(fn, runs):
     times, out = [], None
     for _ in range(runs):
+        out = None  # free the previous run's result before the clock starts, for every implementation
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
