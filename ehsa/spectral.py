@@ -77,11 +77,17 @@ class SpectralModel:
         return cls(model, lam, model.C[idx] @ v, vib, model.D[idx][:, :nr], tuple(labels))
 
     def frequency_response(self, f) -> np.ndarray:
-        """``H`` from the road inputs to the selected outputs, shape (nf, p, nroad)."""
+        """``H`` from the road inputs to the selected outputs, shape (nf, p, nroad).
+
+        ``H(f) = sum_n (CV)[:, n] (V^-1 B)[n, :] / (j 2 pi f - lambda_n) + D``:
+        one matrix product of the resolvents ``(nf, n)`` with the modal
+        residues ``(n, p nroad)``.
+        """
         s = 2j * np.pi * np.asarray(f, dtype=float)
         res = 1.0 / (s[:, None] - self.eigenvalues[None, :])  # (nf, n)
-        h = np.einsum("pn,fn,nm->fpm", self.cv, res, self.vib, optimize=True)
-        return h + self.d[None]
+        p, nr = self.d.shape
+        residues = (self.cv.T[:, :, None] * self.vib[:, None, :]).reshape(-1, p * nr)  # (n, p nr)
+        return (res @ residues).reshape(-1, p, nr) + self.d[None]
 
     def covariance(self, speed: float, *, convention="physical", road_class="C", band=None, n_freq=2000,
                    delays=(0.0, 0.1, 0.2, 0.3), paper_f0=0.0628) -> pd.DataFrame:
@@ -102,9 +108,13 @@ class SpectralModel:
         nr = self.vib.shape[1]
         s = s[:, :nr, :nr] if nr == 4 else s[:, :1, :1]
         h = self.frequency_response(f)
-        hs = np.einsum("fai,fij->faj", h, s)
-        integrand = np.einsum("faj,fbj->fab", hs, h.conj()).real
-        cov = np.trapezoid(integrand, f, axis=0)
+        # Re[H S H^H] integrated by the trapezoidal rule: weights w_k, then one contraction
+        w = np.empty_like(f)
+        df = np.diff(f)
+        w[0], w[-1] = 0.5 * df[0], 0.5 * df[-1]
+        w[1:-1] = 0.5 * (df[:-1] + df[1:])
+        hs = np.matmul(h, s) * w[:, None, None]
+        cov = np.tensordot(hs, h.conj(), axes=([0, 2], [0, 2])).real
         return pd.DataFrame(cov, index=self.labels, columns=self.labels)
 
     def _wheelbase(self) -> float:
