@@ -16,19 +16,31 @@ sample rate. In one run of this script it times
 * the spectral estimate per design: constant-speed mean powers
   (``SpectralModel``, target < 10 ms) and the cycle average.
 
-It prints a table of medians and ratios. Usage::
+It prints a table of medians and ratios, and the user and kernel CPU time of
+the ``simulate`` runs: in a virtual machine first-touch page faults are slow
+(≈ 0.1–0.25 ms per MB here), and every call page-faults its ≈ 190 MB of
+fresh result arrays and its temporaries. Usage::
 
-    python benchmarks/bench_simulate.py [--runs 5] [--lsim-runs 3] [--slice 20]
+    python benchmarks/bench_simulate.py [--runs 9] [--lsim-runs 3] [--slice 20] [--keep-freed-memory]
+
+``--keep-freed-memory`` re-runs the script with glibc told to keep freed
+memory for reuse (``MALLOC_MMAP_THRESHOLD_`` and ``MALLOC_TRIM_THRESHOLD_``
+at 1 GB), for every implementation alike: it shows what the page faults
+cost; it is an environment setting, not what a default run gets.
 
 Numba compiles on the first call; that call is excluded (reported separately).
 """
+
+
 
 from __future__ import annotations
 
 import argparse
 import os
 import platform
+import resource
 import statistics
+import sys
 import time
 
 import numpy as np
@@ -61,15 +73,30 @@ def _median_time(fn, runs):
     return statistics.median(times), min(times), out
 
 
+_MALLOC_KEEP = {"MALLOC_MMAP_THRESHOLD_": "1000000000", "MALLOC_TRIM_THRESHOLD_": "1000000000"}
+
+
+def _cpu_times():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime, r.ru_stime
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=5, help="timed runs of ehsa.simulate")
+    ap.add_argument("--runs", type=int, default=9, help="timed runs of ehsa.simulate")
+    ap.add_argument("--keep-freed-memory", action="store_true",
+                    help="re-run with glibc keeping freed memory (MALLOC_*_THRESHOLD_=1e9), see the module notes")
     ap.add_argument("--lsim-runs", type=int, default=3, help="timed runs of scipy.signal.lsim")
     ap.add_argument("--slice", type=float, default=20.0, help="seconds simulated by forced_response/solve_ivp")
     ap.add_argument("--cycle", default="wltc_class3b")
     ap.add_argument("--design", default="rack_pinion")
     args = ap.parse_args(argv)
+    if args.keep_freed_memory and any(os.environ.get(k) != v for k, v in _MALLOC_KEEP.items()):
+        # glibc reads these at start-up: re-execute this script with them set
+        os.execve(sys.executable, [sys.executable, *sys.argv], {**os.environ, **_MALLOC_KEEP})
+    malloc_note = ", ".join(f"{k}={os.environ[k]}" for k in _MALLOC_KEEP if k in os.environ) or "glibc defaults"
 
+    load0 = " ".join(f"{x:.2f}" for x in os.getloadavg())
     cycle = load_cycle(args.cycle)
     design = PAPER_DESIGNS[args.design]
     kw = dict(road_class="C", seed=0, sample_rate=DEFAULT_SAMPLE_RATE)
@@ -77,7 +104,10 @@ def main(argv=None):
     t0 = time.perf_counter()
     res = simulate(TWIZY_45, design, cycle, **kw)
     first = time.perf_counter() - t0
+    c0 = _cpu_times()
     med, best, res = _median_time(lambda: simulate(TWIZY_45, design, cycle, **kw), args.runs)
+    c1 = _cpu_times()
+    user_ms, sys_ms = ((b - a) * 1e3 / args.runs for a, b in zip(c0, c1))
     n_samples = res.time.size
     rows = [dict(implementation="ehsa.simulate (end to end)", runs=args.runs, median_s=med, min_s=best,
                  max_rel_dev_vs_lsim=np.nan, note=f"first call {first:.2f} s (numba compile/cache)")]
@@ -135,6 +165,8 @@ def main(argv=None):
           f"scipy {scipy.__version__}")
     print(f"# {TWIZY_45.name} + {design.label} on {cycle.name}: {n_samples} samples at "
           f"{res.sample_rate:g} Hz, {res.model.n_states} states, {len(res.output_labels)} outputs")
+    print(f"# memory: {malloc_note}; load average before the runs {load0}; simulate CPU per run: "
+          f"user {user_ms:.0f} ms, kernel {sys_ms:.0f} ms (page faults of fresh arrays)")
     with pd.option_context("display.width", 160, "display.max_colwidth", 60):
         print(df.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     ratio = lmed / med

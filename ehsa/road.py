@@ -613,14 +613,25 @@ def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
 def _interp_axles(h, dx, pos, wheelbase, front, rear):  # pragma: no cover - compiled
     """Heights under the front (``s + wheelbase``) and rear (``s``) wheel, ``s = pos - pos[0]``.
 
-    One pass over ``pos`` for both axles, the arithmetic of :func:`_interp_uniform`.
+    One pass over ``pos`` for both axles: plain linear interpolation, without
+    :func:`_lerp`'s snapping to grid points (which only serves
+    :meth:`RoadProfile.height_at`'s bit-exactness at ``k dx``; along a cycle
+    the positions are not grid points, and the snap would move a value by at
+    most 1e-9 of a grid step's height change). Half the cost.
     """
     p0 = pos[0]
     inv_dx = 1.0 / dx
+    last = h.size - 1
     for i in range(pos.size):
         s = pos[i] - p0
-        front[i] = _lerp(h, inv_dx, s + wheelbase)
-        rear[i] = _lerp(h, inv_dx, s)
+        u = (s + wheelbase) * inv_dx
+        k = min(int(u), last - 1)
+        f = u - k
+        front[i] = h[k] * (1.0 - f) + h[k + 1] * f
+        u = s * inv_dx
+        k = min(int(u), last - 1)
+        f = u - k
+        rear[i] = h[k] * (1.0 - f) + h[k + 1] * f
 
 
 @numba.njit(cache=True, nogil=True)

@@ -430,10 +430,13 @@ def test_physical_rear_follows_front_by_wheelbase_and_start():
     length = pos[-1] - pos[0] + wb
     h_l = generate_profile(length, "C", left)
     h_r = generate_profile(length, "C", right)
-    assert np.array_equal(z[:, FL], h_l.height_at(pos + wb))
-    assert np.array_equal(z[:, RL], h_l.height_at(pos))
-    assert np.array_equal(z[:, FR], h_r.height_at(pos + wb))
-    assert np.array_equal(z[:, RR], h_r.height_at(pos))
+    # (the wheel sampler interpolates without height_at's snap to grid points,
+    # which moves a value by at most 1e-9 of a grid step's change)
+    close = dict(rtol=0, atol=1e-12)
+    np.testing.assert_allclose(z[:, FL], h_l.height_at(pos + wb), **close)
+    np.testing.assert_allclose(z[:, RL], h_l.height_at(pos), **close)
+    np.testing.assert_allclose(z[:, FR], h_r.height_at(pos + wb), **close)
+    np.testing.assert_allclose(z[:, RR], h_r.height_at(pos), **close)
     assert not np.allclose(z[:, FL], z[:, FR])
 
 
