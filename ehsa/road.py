@@ -65,6 +65,7 @@ __all__ = [
     "iso8608_psd",
     "band_variance",
     "generate_profile",
+    "interpolation_response",
     "wheel_inputs",
     "temporal_psd",
     "paper_filter_psd",
@@ -88,7 +89,7 @@ _CORNERS = ("FL", "FR", "RL", "RR")
 
 #: Default grid step of generated profiles, as a fraction of the shortest
 #: wavelength 1/n_max of the band (see :func:`generate_profile`).
-_DX_PER_SHORTEST_WAVELENGTH = 1.0 / 16.0
+_DX_PER_SHORTEST_WAVELENGTH = 1.0 / 8.0
 
 #: Minimum period of the synthesised (periodic) profile, in units of the
 #: longest wavelength 1/n_min of the band.
@@ -558,10 +559,13 @@ class RoadProfile:
         return float(self.x[-1])
 
     def height_at(self, x: Any) -> np.ndarray:
-        """Height at distances ``x`` (m) by linear interpolation.
+        """Height at distances ``x`` (m) by 4-point (cubic) Lagrange interpolation.
 
-        Exact (bit-identical) at grid points. Raises ``ValueError`` for any
-        ``x`` outside ``[0, length]`` or not finite.
+        Each value is the cubic through the four grid points around ``x``
+        (one-sided at the first and last interval; linear when the profile
+        has fewer than four points): see :func:`interpolation_response` for
+        its transfer function. Exact (bit-identical) at grid points. Raises
+        ``ValueError`` for any ``x`` outside ``[0, length]`` or not finite.
         """
         x = np.asarray(x, dtype=float)
         if not np.all(np.isfinite(x)):
@@ -577,61 +581,89 @@ class RoadProfile:
         return out.reshape(x.shape)
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
-def _lerp(h, inv_dx, x):  # pragma: no cover - compiled
-    """Linear interpolation of ``h`` on the uniform grid ``k dx`` at ``x``; exact at grid points.
+def interpolation_response(n: Any, dx: float) -> np.ndarray:
+    """Amplitude transfer of :meth:`RoadProfile.height_at` at spatial frequency ``n`` (cycles/m).
 
-    ``x / dx`` (evaluated as ``x * inv_dx``, ``inv_dx = 1/dx``) within 1e-9 of
-    an integer snaps to that grid point (rounding of ``k dx / dx``), so grid
-    values are reproduced bit for bit; ``x`` at the last grid point uses the
-    last interval with weight 1.
+    The 4-point Lagrange interpolation is a convolution of the grid samples
+    with the kernel ``K(s)`` (``s`` in grid steps)::
+
+        K(s) = (|s| + 1)(|s| - 1)(|s| - 2) / 2      for |s| < 1
+        K(s) = -(|s| - 1)(|s| - 2)(|s| - 3) / 6     for 1 <= |s| < 2
+
+    whose Fourier transform is, with ``w = 2 pi n dx``,
+
+    .. math::
+
+        H = 2 \\int_0^2 K(s) \\cos(w s)\\, ds = \\frac{2 (w^2 + 6) (1 - \\cos w)^2}{3 w^4}
+          = 1 - \\frac{11 w^4}{720} + \\frac{23 w^6}{15120} - \\dots
+
+    A harmonic sampled at positions unrelated to the grid has its power
+    multiplied by ``H^2`` (plus images near multiples of ``1/dx``). With the
+    default ``dx = 1/(8 n_max)``: ``H^2`` = 0.989 at ``n_max``, 0.9993 at
+    ``n_max/2``.
+    """
+    w = 2.0 * np.pi * np.asarray(n, dtype=float) * float(dx)
+    out = np.ones_like(w)
+    nz = w != 0.0
+    wn = w[nz]
+    # (1 - cos w)^2 = 4 sin^4(w/2): no cancellation at small w
+    out[nz] = 8.0 * (wn**2 + 6.0) * np.sin(0.5 * wn) ** 4 / (3.0 * wn**4)
+    return out
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _cubic(h, inv_dx, x, snap):  # pragma: no cover - compiled
+    """4-point Lagrange interpolation of ``h`` on the grid ``k dx`` at ``x >= 0``.
+
+    Nodes ``j … j+3`` around the interval of ``x`` (``j = k - 1``, clipped so
+    that they stay on the grid: one-sided at the ends); linear between the two
+    points of a 2- or 3-point grid. ``snap``: ``x / dx`` (as ``x * inv_dx``)
+    within 1e-9 of an integer returns that grid point's value, bit for bit
+    (absorbing the rounding of ``k dx / dx``).
     """
     last = h.size - 1
     u = x * inv_dx
-    r = np.rint(u)
-    if abs(u - r) < 1e-9:
-        k = int(r)
-        frac = 0.0
-    else:
-        k = int(np.floor(u))
-        frac = u - k
-    if k >= last:
-        k = last - 1
-        frac = 1.0
-    return h[k] * (1.0 - frac) + h[k + 1] * frac
+    if snap:
+        r = np.rint(u)
+        if abs(u - r) < 1e-9:
+            return h[min(int(r), last)]
+    k = min(int(u), last)
+    if last < 3:
+        k = min(k, last - 1)
+        a = u - k
+        return h[k] * (1.0 - a) + h[k + 1] * a
+    j = min(max(k - 1, 0), last - 3)
+    t = u - j
+    t1 = t - 1.0
+    t2 = t - 2.0
+    t3 = t - 3.0
+    return (-(t1 * t2 * t3) * h[j] + 3.0 * t * t2 * t3 * h[j + 1]
+            - 3.0 * t * t1 * t3 * h[j + 2] + t * t1 * t2 * h[j + 3]) / 6.0
 
 
 @numba.njit(cache=True, nogil=True)
 def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
-    """``out[i] = _lerp(h, 1/dx, x[i])``."""
+    """``out[i]`` = :func:`_cubic` of ``h`` at ``x[i]``, snapping to grid points."""
     inv_dx = 1.0 / dx
     for i in range(x.size):
-        out[i] = _lerp(h, inv_dx, x[i])
+        out[i] = _cubic(h, inv_dx, x[i], True)
 
 
 @numba.njit(cache=True, nogil=True)
 def _interp_axles(h, dx, pos, wheelbase, front, rear):  # pragma: no cover - compiled
     """Heights under the front (``s + wheelbase``) and rear (``s``) wheel, ``s = pos - pos[0]``.
 
-    One pass over ``pos`` for both axles: plain linear interpolation, without
-    :func:`_lerp`'s snapping to grid points (which only serves
-    :meth:`RoadProfile.height_at`'s bit-exactness at ``k dx``; along a cycle
-    the positions are not grid points, and the snap would move a value by at
-    most 1e-9 of a grid step's height change). Half the cost.
+    One pass over ``pos`` for both axles, :func:`_cubic` without the snap to
+    grid points (which only serves :meth:`RoadProfile.height_at`'s
+    bit-exactness at ``k dx``; along a cycle the positions are not grid
+    points, and the snap moves a value by at most 1e-9 of a step's change).
     """
     p0 = pos[0]
     inv_dx = 1.0 / dx
-    last = h.size - 1
     for i in range(pos.size):
         s = pos[i] - p0
-        u = (s + wheelbase) * inv_dx
-        k = min(int(u), last - 1)
-        f = u - k
-        front[i] = h[k] * (1.0 - f) + h[k + 1] * f
-        u = s * inv_dx
-        k = min(int(u), last - 1)
-        f = u - k
-        rear[i] = h[k] * (1.0 - f) + h[k + 1] * f
+        front[i] = _cubic(h, inv_dx, s + wheelbase, False)
+        rear[i] = _cubic(h, inv_dx, s, False)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -669,14 +701,15 @@ def generate_profile(
     band : RoadBand
         Spatial-frequency band; the profile has no content outside it.
     dx : float, optional
-        Grid step, m. Default ``1 / (16 n_max)`` (22 mm for the default
-        band): the spatial Nyquist frequency is ``8 n_max``. The samples are
-        exact; the linear interpolation of :meth:`RoadProfile.height_at`
-        (triangle kernel, amplitude transfer ``sinc^2(n dx)``) multiplies the
-        PSD by ``sinc^4(n dx)``: -2.5 % at ``n_max``, -0.6 % at ``n_max/2``,
-        -0.16 % at ``n_max/4`` (peak error of a harmonic at ``n_max``, at a
-        mid-point, 1.9 % of its amplitude). Its spectral images near
-        ``k/dx`` carry < 1e-4 of the power of the harmonic they come from. An explicit ``dx`` must
+        Grid step, m. Default ``1 / (8 n_max)`` (44 mm for the default
+        band): the spatial Nyquist frequency is ``4 n_max``. The samples are
+        exact; the cubic (4-point Lagrange) interpolation of
+        :meth:`RoadProfile.height_at` multiplies the PSD by
+        ``interpolation_response(n, dx)**2``: -1.1 % at ``n_max``, -0.07 %
+        at ``n_max/2`` (largest error of a harmonic at ``n_max``, over the
+        offsets within a step, 0.85 % of its amplitude; the linear
+        interpolation of a grid twice as fine would lose 2.5 % at ``n_max``
+        with 1.9 % errors, for twice the FFT). An explicit ``dx`` must
         satisfy ``n_max < 1/(2 dx)``.
     waviness : float
         Exponent ``w`` of the ISO 8608 PSD.

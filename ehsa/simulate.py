@@ -427,7 +427,7 @@ def simulate(
         table): doubling it to 1000 Hz changes the per-corner mean harvested
         and dissipated powers by at most 0.13 % (ball screw), 0.14 %
         (rack-pinion) and 0.18 % (cable drive), below the 0.5 % criterion,
-        while 250 → 500 Hz still changes them by 0.52–0.70 %. The error falls
+        while 250 → 500 Hz still changes them by 0.52–0.72 %. The error falls
         as the square of the step (0.03–0.05 % from 1000 to 2000 Hz). The
         road band's upper limit, 2.83 cycles/m, reaches 103 Hz at the
         cycle's top speed.

@@ -239,15 +239,16 @@ def test_profile_mean_square_random_amplitudes_is_band_integral_on_average():
 
 def test_profile_grid_and_interpolation():
     p = generate_profile(123.4, "B", seed=1)
-    assert p.dx == pytest.approx(1.0 / (16 * 2.83))
+    assert p.dx == pytest.approx(1.0 / (8 * 2.83))
     assert p.x[0] == 0.0 and p.length >= 123.4 and p.length < 123.4 + p.dx
     assert np.allclose(np.diff(p.x), p.dx)
     assert p.period >= 16 / 0.011
     assert p.road_class is ROAD_CLASSES["B"] and p.seed == 1
-    # exact at grid points, linear in between
+    # exact at grid points; in between, the cubic through the 4 points around x
     assert np.array_equal(p.height_at(p.x[:50]), p.height[:50])
     mid = 0.5 * (p.x[10] + p.x[11])
-    assert p.height_at(mid) == pytest.approx(0.5 * (p.height[10] + p.height[11]), rel=1e-12)
+    lagrange = (-p.height[9] + 9 * p.height[10] + 9 * p.height[11] - p.height[12]) / 16
+    assert p.height_at(mid) == pytest.approx(lagrange, rel=1e-12)
     assert p.height_at(p.length) == pytest.approx(p.height[-1])
     with pytest.raises(ValueError, match="must lie in"):
         p.height_at([-1e-3])
@@ -301,6 +302,35 @@ def test_wheel_inputs_do_not_depend_on_the_thread_count():
     finally:
         numba.set_num_threads(before)
     assert np.array_equal(one, two)
+
+
+@pytest.mark.parametrize("size", [2, 3, 4, 40])
+def test_height_at_reproduces_polynomials_of_its_degree(size):
+    """Cubic Lagrange (linear below 4 points) is exact for polynomials up to that degree, ends included."""
+    dx = 0.25
+    x = np.arange(size) * dx
+    poly = np.polynomial.Polynomial([0.3, -1.2, 0.7, 0.05] if size >= 4 else [0.3, -1.2])
+    prof = road.RoadProfile(x=x, height=poly(x), road_class=ROAD_CLASSES["C"], seed=0, band=RoadBand(), dx=dx)
+    q = np.random.default_rng(0).uniform(0.0, x[-1], 500)
+    q = np.concatenate([q, [0.0, 0.5 * dx, x[-1] - 0.5 * dx, x[-1]]])
+    np.testing.assert_allclose(prof.height_at(q), poly(q), rtol=0, atol=1e-12)
+
+
+def test_interpolation_response_is_the_kernels_fourier_transform():
+    """The closed form against the kernel read off height_at (a unit impulse), integrated numerically."""
+    dx, size = 1.0, 21
+    h = np.zeros(size)
+    h[10] = 1.0
+    prof = road.RoadProfile(x=np.arange(size) * dx, height=h, road_class=ROAD_CLASSES["C"], seed=0,
+                            band=RoadBand(), dx=dx)
+    s = np.linspace(8.0, 12.0, 40001)
+    kernel = prof.height_at(s)  # K(s - 10)
+    for f in [0.01, 0.0625, 0.125, 0.25, 0.4]:
+        ft = integrate.trapezoid(kernel * np.cos(2 * np.pi * f * (s - 10.0)), s)
+        assert road.interpolation_response(f, dx) == pytest.approx(ft, abs=1e-8)
+    assert road.interpolation_response(0.0, dx) == 1.0
+    # the default grid: -1.1 % of power at n_max
+    assert road.interpolation_response(2.83, 1 / (8 * 2.83)) ** 2 == pytest.approx(0.98910, abs=1e-5)
 
 
 def test_profile_reproducible_and_seed_dependent():
@@ -362,9 +392,8 @@ def test_physical_wheel_input_has_temporal_psd(v):
     expected = np.zeros_like(f)
     expected[inside] = iso8608_psd(n[inside]) / v
     assert np.allclose(temporal_psd(f, v), expected, rtol=1e-12, atol=0)
-    # linear interpolation of the profile: PSD factor sinc^4(n dx)
-    dx = 1 / (16 * 2.83)
-    expected *= np.sinc(n * dx) ** 4
+    # cubic interpolation of the profile: PSD factor H(n dx)^2
+    expected *= road.interpolation_response(n, 1 / (8 * 2.83)) ** 2
     f_lo, f_hi = 0.011 * v, 2.83 * v
     edges = np.geomspace(max(4 * f_lo, 20 * fs / nperseg), 0.9 * min(f_hi, fs / 2), 7)
     check_bands(f, est, expected, edges, k)
@@ -396,7 +425,7 @@ def test_physical_cross_spectrum_phase(physical_20):
         wrong = np.angle(pxy[m] / s[m, FL, RL])  # the opposite sign convention
         assert np.median(np.abs(wrong)) > 1.0
         k = n_segments(z.shape[0], nperseg)
-        expected = np.abs(s[:, FL, RL]) * np.sinc(f / v / (16 * 2.83)) ** 4
+        expected = np.abs(s[:, FL, RL]) * road.interpolation_response(f / v, 1 / (8 * 2.83)) ** 2
         check_bands(f, np.abs(pxy), expected, [1.0, 4.0, 16.0, 40.0], k)
         assert np.all(s[:, FL, FR] == 0) and np.all(s[:, FL, RR] == 0)
 

@@ -20,8 +20,8 @@ length = cycle.total_distance + build_vehicle(snakemake.config).wheelbase
 for seed, psd_path, fit_path in zip(snakemake.params.seeds, snakemake.output.psd, snakemake.output.fit):
     profile = generate_profile(length, wc.road_class, int(seed), band)
 
-    # At most 2**15 samples per segment: 0.0014 cycles/m resolution at the default
-    # 22 mm step, an eighth of the band's lowest frequency.
+    # At most 2**15 samples per segment: 0.0007 cycles/m resolution at the default
+    # 44 mm step, a sixteenth of the band's lowest frequency.
     nperseg = min(profile.height.size, 1 << 15)
     n, psd = welch(profile.height, fs=1.0 / profile.dx, nperseg=nperseg, detrend=False)
     keep = n > 0
