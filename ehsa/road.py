@@ -65,6 +65,7 @@ __all__ = [
     "iso8608_psd",
     "band_variance",
     "generate_profile",
+    "interpolation_response",
     "wheel_inputs",
     "temporal_psd",
     "paper_filter_psd",
@@ -88,7 +89,7 @@ _CORNERS = ("FL", "FR", "RL", "RR")
 
 #: Default grid step of generated profiles, as a fraction of the shortest
 #: wavelength 1/n_max of the band (see :func:`generate_profile`).
-_DX_PER_SHORTEST_WAVELENGTH = 1.0 / 16.0
+_DX_PER_SHORTEST_WAVELENGTH = 1.0 / 8.0
 
 #: Minimum period of the synthesised (periodic) profile, in units of the
 #: longest wavelength 1/n_min of the band.
@@ -541,16 +542,30 @@ class RoadProfile:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 
+    @classmethod
+    def _trusted(cls, height: np.ndarray, dx: float, **kw) -> "RoadProfile":
+        """A profile built by :func:`generate_profile` (valid by construction: not re-checked)."""
+        x = np.arange(height.size, dtype=float) * dx
+        self = object.__new__(cls)
+        for name, value in dict(kw, x=x, height=height, dx=dx).items():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        return self
+
     @property
     def length(self) -> float:
         """Length covered by the profile, m (``x[-1]``)."""
         return float(self.x[-1])
 
     def height_at(self, x: Any) -> np.ndarray:
-        """Height at distances ``x`` (m) by linear interpolation.
+        """Height at distances ``x`` (m) by 4-point (cubic) Lagrange interpolation.
 
-        Exact (bit-identical) at grid points. Raises ``ValueError`` for any
-        ``x`` outside ``[0, length]`` or not finite.
+        Each value is the cubic through the four grid points around ``x``
+        (one-sided at the first and last interval; linear when the profile
+        has fewer than four points): see :func:`interpolation_response` for
+        its transfer function. Exact (bit-identical) at grid points. Raises
+        ``ValueError`` for any ``x`` outside ``[0, length]`` or not finite.
         """
         x = np.asarray(x, dtype=float)
         if not np.all(np.isfinite(x)):
@@ -566,28 +581,100 @@ class RoadProfile:
         return out.reshape(x.shape)
 
 
-@numba.njit(cache=True)
-def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
-    """Linear interpolation on the uniform grid ``k dx``; exact at grid points.
+def interpolation_response(n: Any, dx: float) -> np.ndarray:
+    """Amplitude transfer of :meth:`RoadProfile.height_at` at spatial frequency ``n`` (cycles/m).
 
-    ``x / dx`` within 1e-9 of an integer snaps to that grid point (rounding of
-    ``k dx / dx``), so grid values are reproduced bit for bit; ``x`` at the
-    last grid point uses the last interval with weight 1.
+    The 4-point Lagrange interpolation is a convolution of the grid samples
+    with the kernel ``K(s)`` (``s`` in grid steps)::
+
+        K(s) = (|s| + 1)(|s| - 1)(|s| - 2) / 2      for |s| < 1
+        K(s) = -(|s| - 1)(|s| - 2)(|s| - 3) / 6     for 1 <= |s| < 2
+
+    whose Fourier transform is, with ``w = 2 pi n dx``,
+
+    .. math::
+
+        H = 2 \\int_0^2 K(s) \\cos(w s)\\, ds = \\frac{2 (w^2 + 6) (1 - \\cos w)^2}{3 w^4}
+          = 1 - \\frac{11 w^4}{720} + \\frac{23 w^6}{15120} - \\dots
+
+    A harmonic sampled at positions unrelated to the grid has its power
+    multiplied by ``H^2`` (plus images near multiples of ``1/dx``). With the
+    default ``dx = 1/(8 n_max)``: ``H^2`` = 0.989 at ``n_max``, 0.9993 at
+    ``n_max/2``.
+    """
+    w = 2.0 * np.pi * np.asarray(n, dtype=float) * float(dx)
+    out = np.ones_like(w)
+    nz = w != 0.0
+    wn = w[nz]
+    # (1 - cos w)^2 = 4 sin^4(w/2): no cancellation at small w
+    out[nz] = 8.0 * (wn**2 + 6.0) * np.sin(0.5 * wn) ** 4 / (3.0 * wn**4)
+    return out
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _cubic(h, inv_dx, x, snap):  # pragma: no cover - compiled
+    """4-point Lagrange interpolation of ``h`` on the grid ``k dx`` at ``x >= 0``.
+
+    Nodes ``j … j+3`` around the interval of ``x`` (``j = k - 1``, clipped so
+    that they stay on the grid: one-sided at the ends); linear between the two
+    points of a 2- or 3-point grid. ``snap``: ``x / dx`` (as ``x * inv_dx``)
+    within 1e-9 of an integer returns that grid point's value, bit for bit
+    (absorbing the rounding of ``k dx / dx``).
     """
     last = h.size - 1
-    for i in range(x.size):
-        u = x[i] / dx
+    u = x * inv_dx
+    if snap:
         r = np.rint(u)
         if abs(u - r) < 1e-9:
-            k = int(r)
-            frac = 0.0
-        else:
-            k = int(np.floor(u))
-            frac = u - k
-        if k >= last:
-            k = last - 1
-            frac = 1.0
-        out[i] = h[k] * (1.0 - frac) + h[k + 1] * frac
+            return h[min(int(r), last)]
+    k = min(int(u), last)
+    if last < 3:
+        k = min(k, last - 1)
+        a = u - k
+        return h[k] * (1.0 - a) + h[k + 1] * a
+    j = min(max(k - 1, 0), last - 3)
+    t = u - j
+    t1 = t - 1.0
+    t2 = t - 2.0
+    t3 = t - 3.0
+    return (-(t1 * t2 * t3) * h[j] + 3.0 * t * t2 * t3 * h[j + 1]
+            - 3.0 * t * t1 * t3 * h[j + 2] + t * t1 * t2 * h[j + 3]) / 6.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _interp_uniform(h, dx, x, out):  # pragma: no cover - compiled
+    """``out[i]`` = :func:`_cubic` of ``h`` at ``x[i]``, snapping to grid points."""
+    inv_dx = 1.0 / dx
+    for i in range(x.size):
+        out[i] = _cubic(h, inv_dx, x[i], True)
+
+
+@numba.njit(cache=True, nogil=True)
+def _interp_axles(h, dx, pos, wheelbase, front, rear):  # pragma: no cover - compiled
+    """Heights under the front (``s + wheelbase``) and rear (``s``) wheel, ``s = pos - pos[0]``.
+
+    One pass over ``pos`` for both axles, :func:`_cubic` without the snap to
+    grid points (which only serves :meth:`RoadProfile.height_at`'s
+    bit-exactness at ``k dx``; along a cycle the positions are not grid
+    points, and the snap moves a value by at most 1e-9 of a step's change).
+    """
+    p0 = pos[0]
+    inv_dx = 1.0 / dx
+    for i in range(pos.size):
+        s = pos[i] - p0
+        front[i] = _cubic(h, inv_dx, s + wheelbase, False)
+        rear[i] = _cubic(h, inv_dx, s, False)
+
+
+@numba.njit(cache=True, nogil=True)
+def _max_step(pos):  # pragma: no cover - compiled
+    """``max(diff(pos))`` without the temporary (-inf for fewer than 2 samples)."""
+    m = -np.inf
+    for i in range(pos.size - 1):
+        d = pos[i + 1] - pos[i]
+        if d > m:
+            m = d
+    return m
 
 
 def generate_profile(
@@ -614,14 +701,15 @@ def generate_profile(
     band : RoadBand
         Spatial-frequency band; the profile has no content outside it.
     dx : float, optional
-        Grid step, m. Default ``1 / (16 n_max)`` (22 mm for the default
-        band): the spatial Nyquist frequency is ``8 n_max``. The samples are
-        exact; the linear interpolation of :meth:`RoadProfile.height_at`
-        (triangle kernel, amplitude transfer ``sinc^2(n dx)``) multiplies the
-        PSD by ``sinc^4(n dx)``: -2.5 % at ``n_max``, -0.6 % at ``n_max/2``,
-        -0.16 % at ``n_max/4`` (peak error of a harmonic at ``n_max``, at a
-        mid-point, 1.9 % of its amplitude). Its spectral images near
-        ``k/dx`` carry < 1e-4 of the power of the harmonic they come from. An explicit ``dx`` must
+        Grid step, m. Default ``1 / (8 n_max)`` (44 mm for the default
+        band): the spatial Nyquist frequency is ``4 n_max``. The samples are
+        exact; the cubic (4-point Lagrange) interpolation of
+        :meth:`RoadProfile.height_at` multiplies the PSD by
+        ``interpolation_response(n, dx)**2``: -1.1 % at ``n_max``, -0.07 %
+        at ``n_max/2`` (largest error of a harmonic at ``n_max``, over the
+        offsets within a step, 0.85 % of its amplitude; the linear
+        interpolation of a grid twice as fine would lose 2.5 % at ``n_max``
+        with 1.9 % errors, for twice the FFT). An explicit ``dx`` must
         satisfy ``n_max < 1/(2 dx)``.
     waviness : float
         Exponent ``w`` of the ISO 8608 PSD.
@@ -650,8 +738,12 @@ def generate_profile(
     ``P_k = integral G_d(n) dn`` over ``[n_k - dn/2, n_k + dn/2]``
     intersected with the band (``dn = 1/P``), so the expected mean square
     equals :func:`band_variance` exactly whatever ``P``. The DC and Nyquist
-    coefficients are zero. Random draws (arrays of fixed size ``N//2 + 1``)
-    come from ``numpy.random.default_rng(seed)``.
+    coefficients are zero. Random draws come from
+    ``numpy.random.default_rng(seed)``, only for the harmonics that carry
+    power (the bins whose interval meets the band, in increasing frequency:
+    about 1/8 of the ``N//2 + 1`` bins with the default ``dx``): a
+    ``(2, nb)`` array of standard normals (``"random"``), or ``nb`` uniform
+    phases (``"deterministic"``).
     """
     L = require_positive("length", length)
     rc = _road_class_arg(road_class)
@@ -668,33 +760,8 @@ def generate_profile(
                 f"dx={dx!r} m puts the spatial Nyquist frequency 1/(2 dx)={0.5 / dx!r} "
                 f"cycles/m at or below n_max={band.n_max!r}; use dx < {0.5 / band.n_max!r}"
             )
-    m = int(math.ceil(L / dx))
-    n_fft = max(m + 1, int(math.ceil(_MIN_PERIOD_LONGEST_WAVELENGTHS / (band.n_min * dx))))
-    n_fft = scipy.fft.next_fast_len(n_fft, real=True)
-    period = n_fft * dx
-    dn = 1.0 / period
-    nfreq = n_fft // 2 + 1
-    k = np.arange(nfreq, dtype=float)
-    lo = np.clip((k - 0.5) * dn, band.n_min, band.n_max)
-    hi = np.clip((k + 0.5) * dn, band.n_min, band.n_max)
-    power = _psd_antiderivative(hi, rc.gd_n0, w) - _psd_antiderivative(lo, rc.gd_n0, w)
-    power[hi <= lo] = 0.0
-    power[0] = 0.0
-    if n_fft % 2 == 0:
-        power[-1] = 0.0
-    rng = np.random.default_rng(seed)
-    if mode == "random":
-        xi = rng.standard_normal((2, nfreq))
-        coef = np.sqrt(power) * (xi[0] + 1j * xi[1])
-    else:
-        phi = rng.uniform(0.0, 2.0 * np.pi, nfreq)
-        coef = np.sqrt(2.0 * power) * np.exp(1j * phi)
-    # irfft(c)[j] = (1/N) [c_0 + 2 Re sum_k c_k e^{2 pi i k j / N}], so
-    # c_k = (N/2) A_k e^{i phi_k} gives sum_k A_k cos(2 pi n_k x_j + phi_k).
-    height = scipy.fft.irfft(coef * (n_fft / 2.0), n=n_fft)[: m + 1]
-    x = np.arange(m + 1, dtype=float) * dx
-    return RoadProfile(
-        x=x,
+    height, period = _profile_heights(L, rc, seed, band, dx, w, mode)
+    return RoadProfile._trusted(
         height=height,
         road_class=rc,
         seed=seed,
@@ -704,6 +771,50 @@ def generate_profile(
         amplitudes=mode,
         period=period,
     )
+
+
+def _profile_heights(length, rc, seed, band, dx, w, mode):
+    """Heights of :func:`generate_profile` on ``k dx``, ``k = 0 … ceil(length/dx)``, and the period (m).
+
+    Arguments already validated.
+    """
+    m = int(math.ceil(length / dx))
+    n_fft = max(m + 1, int(math.ceil(_MIN_PERIOD_LONGEST_WAVELENGTHS / (band.n_min * dx))))
+    n_fft = scipy.fft.next_fast_len(n_fft, real=True)
+    height = _synthesize(n_fft, dx, m + 1, rc.gd_n0, w, band, mode, np.random.default_rng(seed))
+    return height, n_fft * dx
+
+
+def _synthesize(n_fft, dx, n_out, gd_n0, w, band, mode, rng):
+    """The first ``n_out`` samples of one spectral synthesis (see :func:`generate_profile`).
+
+    Only the bins whose interval ``[n_k - dn/2, n_k + dn/2]`` meets the band
+    carry power; they alone get random draws and a power, the other
+    coefficients stay zero.
+    """
+    dn = 1.0 / (n_fft * dx)
+    nfreq = n_fft // 2 + 1
+    # bins k with (k + 1/2) dn > n_min and (k - 1/2) dn < n_max, without DC and Nyquist
+    k0 = max(1, int(math.floor(band.n_min / dn - 0.5)) + 1)
+    k1 = min(nfreq - (2 if n_fft % 2 == 0 else 1), int(math.ceil(band.n_max / dn + 0.5)) - 1)
+    k = np.arange(k0, k1 + 1, dtype=float)
+    lo = np.clip((k - 0.5) * dn, band.n_min, band.n_max)
+    hi = np.clip((k + 0.5) * dn, band.n_min, band.n_max)
+    power = _psd_antiderivative(hi, gd_n0, w) - _psd_antiderivative(lo, gd_n0, w)
+    power[hi <= lo] = 0.0
+    # irfft(c)[j] = (1/N) [c_0 + 2 Re sum_k c_k e^{2 pi i k j / N}], so
+    # c_k = (N/2) A_k e^{i phi_k} gives sum_k A_k cos(2 pi n_k x_j + phi_k).
+    coef = np.zeros(nfreq, dtype=complex)
+    band_coef = coef[k0 : k1 + 1]
+    if mode == "random":
+        xi = rng.standard_normal((2, k.size))
+        amp = np.sqrt(power) * (n_fft / 2.0)
+        np.multiply(amp, xi[0], out=band_coef.real)
+        np.multiply(amp, xi[1], out=band_coef.imag)
+    else:
+        phi = rng.uniform(0.0, 2.0 * np.pi, k.size)
+        band_coef[:] = (np.sqrt(2.0 * power) * (n_fft / 2.0)) * np.exp(1j * phi)
+    return scipy.fft.irfft(coef, n=n_fft, overwrite_x=True)[:n_out]
 
 
 # --------------------------------------------------------------------------
@@ -861,42 +972,86 @@ def wheel_inputs(
             f"position and speed disagree: position advances {distance!r} m but the "
             f"integral of speed over time is {integral!r} m"
         )
+    require_positive("track", track)
+    return _wheel_inputs(
+        t, pos, v, road_class=road_class, seed=seed, convention=conv, wheelbase=wheelbase, band=band,
+        delays=delays, paper_f0=paper_f0, waviness=waviness, amplitudes=amplitudes,
+    )
+
+
+def _wheel_inputs(time, position, speed, *, road_class="C", seed=0, convention="physical", wheelbase=2.337,
+                  band=RoadBand(), delays=(0.0, 0.1, 0.2, 0.3), paper_f0=0.0628, waviness=2.0,
+                  amplitudes="random", out=None):
+    """:func:`wheel_inputs` without the checks of the time series against each other.
+
+    For callers whose ``time``, ``position`` and ``speed`` are consistent by
+    construction (:func:`ehsa.simulate.simulate` samples them from a
+    validated :class:`~ehsa.cycles.DrivingCycle` on an increasing grid); the
+    scalar arguments and the aliasing limit are still checked. ``out``, an
+    ``(m, 4)`` float64 array (or a column slice of a wider one), receives the
+    heights.
+    """
+    conv = require_choice("convention", convention, CONVENTIONS)
     rc = _road_class_arg(road_class)
     _check_seed(seed)
     require_positive("wheelbase", wheelbase)
-    require_positive("track", track)
     _check_band(band)
     require_positive("waviness", waviness)
     if conv == "physical":
-        return _physical_inputs(pos, rc, seed, float(wheelbase), band, float(waviness), amplitudes)
+        return _physical_inputs(position, rc, seed, float(wheelbase), band, float(waviness), amplitudes, out)
     _check_paper_waviness(waviness)
     d = _check_delays(delays)
     f0 = require_positive("paper_f0", paper_f0)
-    return _paper_inputs(t, v, rc, seed, d, f0)
+    r = _paper_inputs(time, speed, rc, seed, d, f0)
+    if out is None:
+        return r
+    out[...] = r
+    return out
 
 
-def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes):
+def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes, out=None):
     require_choice("amplitudes", amplitudes, AMPLITUDE_MODES)
-    step = np.diff(pos)
+    pos = np.ascontiguousarray(pos, dtype=float)
     limit = 0.5 / band.n_max
-    if step.max() > limit:
+    if _max_step(pos) > limit:
+        step = np.diff(pos)
         i = int(np.argmax(step))
         raise ValueError(
             f"time grid too coarse for the road band: the vehicle advances {step[i]!r} m "
             f"between samples {i} and {i + 1}, more than half the shortest wavelength "
             f"1/(2 n_max)={limit!r} m (aliasing); refine the time step or lower band.n_max"
         )
-    s = pos - pos[0]
-    length = float(s[-1]) + wheelbase
-    left_ss, right_ss = _children(seed, 2)
-    out = np.empty((pos.size, 4))
-    for col, ss in ((0, left_ss), (1, right_ss)):
-        prof = generate_profile(
-            length, rc, ss, band, waviness=waviness, amplitudes=amplitudes
-        )
-        out[:, col] = prof.height_at(s + wheelbase)
-        out[:, col + 2] = prof.height_at(s)
+    length = float(pos[-1] - pos[0]) + wheelbase
+    out = np.empty((pos.size, 4)) if out is None else out
+
+    dx = _DX_PER_SHORTEST_WAVELENGTH / band.n_max  # generate_profile's default
+
+    def track(col, ss):
+        # the heights of generate_profile(length, rc, ss, band, ...), without the RoadProfile
+        height, _ = _profile_heights(length, rc, ss, band, dx, waviness, amplitudes)
+        # front wheel at s + wheelbase, rear at s = pos - pos[0]: both in [0, length]
+        # by construction (height_at's checks are not needed)
+        _interp_axles(height, dx, pos, wheelbase, out[:, col], out[:, col + 2])
+
+    # The two tracks are independent (their own child seeds), so they can be
+    # synthesised side by side: numpy's generator, scipy's FFT and the
+    # interpolation kernel release the GIL. The result does not depend on it.
+    _run_both(track, enumerate(_children(seed, 2)))
     return out
+
+
+def _run_both(fn, args) -> None:
+    """``fn(*a)`` for each ``a`` in ``args``: in two threads when numba may use two or more."""
+    args = list(args)
+    if numba.get_num_threads() < 2 or len(args) < 2:
+        for a in args:
+            fn(*a)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=len(args)) as pool:
+        for f in [pool.submit(fn, *a) for a in args]:
+            f.result()
 
 
 def _paper_inputs(t, v, rc, seed, delays, f0):

@@ -50,6 +50,7 @@ from ehsa.cycles import (
     list_cycles,
     load_cycle,
     load_cycle_csv,
+    uniform_kinematics,
 )
 
 MI = 1609.344  # m per international mile
@@ -340,6 +341,60 @@ def test_position_is_the_integral_of_the_speed(name):
         (c.position_at(mid + h) - c.position_at(mid - h)) / (2 * h), c.speed_at(mid), atol=1e-6
     )
     np.testing.assert_allclose(c.acceleration_at(c.time), c.acceleration)
+
+
+@pytest.mark.parametrize("name", ["wltc_class3b", "us06", "toy"])
+def test_kinematics_at_equals_the_separate_evaluations(name, toy):
+    """One compiled walk gives exactly speed_at, position_at and acceleration_at."""
+    c = toy if name == "toy" else load_cycle(name)
+    t = np.concatenate([np.linspace(c.time[0], c.time[-1], 20_011), c.time, c.time[:1], c.time[-1:]])
+    t.sort()
+    v, s, a = c.kinematics_at(t)
+    assert np.array_equal(v, c.speed_at(t))
+    assert np.array_equal(s, c.position_at(t))
+    assert np.array_equal(a, c.acceleration_at(t))
+
+
+def test_kinematics_at_refuses_unsorted_or_outside_times(toy):
+    with pytest.raises(ValueError, match="non-decreasing"):
+        toy.kinematics_at([0.0, 2.0, 1.0])
+    with pytest.raises(ValueError, match="within the cycle"):
+        toy.kinematics_at([toy.time[-1] + 1.0])
+    with pytest.raises(ValueError, match="1-D"):
+        toy.kinematics_at(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="acceleration_out"):
+        toy.kinematics_at([0.0, 1.0], acceleration_out=np.empty(3))
+
+
+def test_kinematics_at_writes_the_acceleration_into_a_column(toy):
+    t = np.linspace(0.0, 20.0, 401)
+    u = np.full((t.size, 3), np.nan)
+    v, s, a = toy.kinematics_at(t, acceleration_out=u[:, 2])
+    assert a.base is u or a is u[:, 2] or np.shares_memory(a, u)
+    assert np.array_equal(u[:, 2], toy.acceleration_at(t)) and np.all(np.isnan(u[:, :2]))
+
+
+@pytest.mark.parametrize("name, fs", [("wltc_class3b", 500.0), ("us06", 333.3), ("toy", 3.0)])
+def test_uniform_kinematics_is_the_grid_and_kinematics_at(name, fs, toy):
+    """The parallel grid walk gives the simulation grid and exactly kinematics_at on it."""
+    c = toy if name == "toy" else load_cycle(name)
+    n = int(np.floor(c.duration * fs + 1e-9)) + 1
+    grid = c.time[0] + (1.0 / fs) * np.arange(n)
+    u = np.zeros((n, 2))
+    t, v, s, a = uniform_kinematics(c, fs, acceleration_out=u[:, 1])
+    assert np.array_equal(t, grid)
+    for got, want in zip((v, s, a), c.kinematics_at(grid)):
+        assert np.array_equal(got, want)
+    assert np.shares_memory(a, u) and np.array_equal(u[:, 1], a)
+
+
+def test_uniform_kinematics_bad_arguments(toy):
+    with pytest.raises(ValueError, match="sample_rate"):
+        uniform_kinematics(toy, 0.0)
+    with pytest.raises(ValueError, match="DrivingCycle"):
+        uniform_kinematics("wltc_class3b", 500.0)
+    with pytest.raises(ValueError, match="acceleration_out"):
+        uniform_kinematics(toy, 1.0, acceleration_out=np.empty(3))
 
 
 def test_evaluation_outside_the_cycle_raises(toy):

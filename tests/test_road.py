@@ -239,15 +239,16 @@ def test_profile_mean_square_random_amplitudes_is_band_integral_on_average():
 
 def test_profile_grid_and_interpolation():
     p = generate_profile(123.4, "B", seed=1)
-    assert p.dx == pytest.approx(1.0 / (16 * 2.83))
+    assert p.dx == pytest.approx(1.0 / (8 * 2.83))
     assert p.x[0] == 0.0 and p.length >= 123.4 and p.length < 123.4 + p.dx
     assert np.allclose(np.diff(p.x), p.dx)
     assert p.period >= 16 / 0.011
     assert p.road_class is ROAD_CLASSES["B"] and p.seed == 1
-    # exact at grid points, linear in between
+    # exact at grid points; in between, the cubic through the 4 points around x
     assert np.array_equal(p.height_at(p.x[:50]), p.height[:50])
     mid = 0.5 * (p.x[10] + p.x[11])
-    assert p.height_at(mid) == pytest.approx(0.5 * (p.height[10] + p.height[11]), rel=1e-12)
+    lagrange = (-p.height[9] + 9 * p.height[10] + 9 * p.height[11] - p.height[12]) / 16
+    assert p.height_at(mid) == pytest.approx(lagrange, rel=1e-12)
     assert p.height_at(p.length) == pytest.approx(p.height[-1])
     with pytest.raises(ValueError, match="must lie in"):
         p.height_at([-1e-3])
@@ -255,6 +256,81 @@ def test_profile_grid_and_interpolation():
         p.height_at(p.length + 1e-3)
     with pytest.raises(ValueError):
         p.height[0] = 1.0  # read-only
+
+
+@pytest.mark.parametrize("amplitudes", ["random", "deterministic"])
+def test_profile_is_the_documented_harmonic_sum(amplitudes):
+    """h(x_j) = sum_k A_k cos(2 pi n_k x_j + phi_k), bin powers by quadrature of the ISO PSD.
+
+    Independent of the FFT: the draws of ``default_rng(seed)``, one per
+    harmonic whose bin meets the band (selected here by testing every bin),
+    each bin's power integrated numerically over ``[n_k - dn/2, n_k + dn/2]``
+    within the band, the sum evaluated directly.
+    """
+    b = RoadBand()
+    p = generate_profile(60.0, "C", seed=5, amplitudes=amplitudes)
+    n_fft = int(round(p.period / p.dx))
+    dn = 1.0 / p.period
+    ks = np.arange(1, n_fft // 2)
+    ks = ks[((ks + 0.5) * dn > b.n_min) & ((ks - 0.5) * dn < b.n_max)]
+    assert ks[0] * dn < b.n_min and ks[-1] * dn > b.n_max  # both edge bins straddle the band's limits
+    rng = np.random.default_rng(5)
+    draws = rng.standard_normal((2, ks.size)) if amplitudes == "random" else rng.uniform(0.0, 2 * np.pi, ks.size)
+    power = np.array([
+        integrate.quad(iso8608_psd, max((k - 0.5) * dn, b.n_min), min((k + 0.5) * dn, b.n_max))[0]
+        for k in ks
+    ])
+    if amplitudes == "random":
+        c = np.sqrt(power) * (draws[0] + 1j * draws[1])
+    else:
+        c = np.sqrt(2 * power) * np.exp(1j * draws)
+    j = np.arange(0, p.x.size, 97)
+    expected = (c[None, :] * np.exp(2j * np.pi * np.outer(p.x[j], ks * dn))).real.sum(axis=1)
+    np.testing.assert_allclose(p.height[j], expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+def test_wheel_inputs_do_not_depend_on_the_thread_count():
+    """The two tracks are synthesised in two threads when numba has two: same heights with one."""
+    numba = pytest.importorskip("numba")
+    t, pos, v = _stop_cycle(0.01)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = wheel_inputs(t, pos, v, seed=2)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = wheel_inputs(t, pos, v, seed=2)
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, two)
+
+
+@pytest.mark.parametrize("size", [2, 3, 4, 40])
+def test_height_at_reproduces_polynomials_of_its_degree(size):
+    """Cubic Lagrange (linear below 4 points) is exact for polynomials up to that degree, ends included."""
+    dx = 0.25
+    x = np.arange(size) * dx
+    poly = np.polynomial.Polynomial([0.3, -1.2, 0.7, 0.05] if size >= 4 else [0.3, -1.2])
+    prof = road.RoadProfile(x=x, height=poly(x), road_class=ROAD_CLASSES["C"], seed=0, band=RoadBand(), dx=dx)
+    q = np.random.default_rng(0).uniform(0.0, x[-1], 500)
+    q = np.concatenate([q, [0.0, 0.5 * dx, x[-1] - 0.5 * dx, x[-1]]])
+    np.testing.assert_allclose(prof.height_at(q), poly(q), rtol=0, atol=1e-12)
+
+
+def test_interpolation_response_is_the_kernels_fourier_transform():
+    """The closed form against the kernel read off height_at (a unit impulse), integrated numerically."""
+    dx, size = 1.0, 21
+    h = np.zeros(size)
+    h[10] = 1.0
+    prof = road.RoadProfile(x=np.arange(size) * dx, height=h, road_class=ROAD_CLASSES["C"], seed=0,
+                            band=RoadBand(), dx=dx)
+    s = np.linspace(8.0, 12.0, 40001)
+    kernel = prof.height_at(s)  # K(s - 10)
+    for f in [0.01, 0.0625, 0.125, 0.25, 0.4]:
+        ft = integrate.trapezoid(kernel * np.cos(2 * np.pi * f * (s - 10.0)), s)
+        assert road.interpolation_response(f, dx) == pytest.approx(ft, abs=1e-8)
+    assert road.interpolation_response(0.0, dx) == 1.0
+    # the default grid: -1.1 % of power at n_max
+    assert road.interpolation_response(2.83, 1 / (8 * 2.83)) ** 2 == pytest.approx(0.98910, abs=1e-5)
 
 
 def test_profile_reproducible_and_seed_dependent():
@@ -316,9 +392,8 @@ def test_physical_wheel_input_has_temporal_psd(v):
     expected = np.zeros_like(f)
     expected[inside] = iso8608_psd(n[inside]) / v
     assert np.allclose(temporal_psd(f, v), expected, rtol=1e-12, atol=0)
-    # linear interpolation of the profile: PSD factor sinc^4(n dx)
-    dx = 1 / (16 * 2.83)
-    expected *= np.sinc(n * dx) ** 4
+    # cubic interpolation of the profile: PSD factor H(n dx)^2
+    expected *= road.interpolation_response(n, 1 / (8 * 2.83)) ** 2
     f_lo, f_hi = 0.011 * v, 2.83 * v
     edges = np.geomspace(max(4 * f_lo, 20 * fs / nperseg), 0.9 * min(f_hi, fs / 2), 7)
     check_bands(f, est, expected, edges, k)
@@ -350,7 +425,7 @@ def test_physical_cross_spectrum_phase(physical_20):
         wrong = np.angle(pxy[m] / s[m, FL, RL])  # the opposite sign convention
         assert np.median(np.abs(wrong)) > 1.0
         k = n_segments(z.shape[0], nperseg)
-        expected = np.abs(s[:, FL, RL]) * np.sinc(f / v / (16 * 2.83)) ** 4
+        expected = np.abs(s[:, FL, RL]) * road.interpolation_response(f / v, 1 / (8 * 2.83)) ** 2
         check_bands(f, np.abs(pxy), expected, [1.0, 4.0, 16.0, 40.0], k)
         assert np.all(s[:, FL, FR] == 0) and np.all(s[:, FL, RR] == 0)
 
@@ -384,10 +459,13 @@ def test_physical_rear_follows_front_by_wheelbase_and_start():
     length = pos[-1] - pos[0] + wb
     h_l = generate_profile(length, "C", left)
     h_r = generate_profile(length, "C", right)
-    assert np.array_equal(z[:, FL], h_l.height_at(pos + wb))
-    assert np.array_equal(z[:, RL], h_l.height_at(pos))
-    assert np.array_equal(z[:, FR], h_r.height_at(pos + wb))
-    assert np.array_equal(z[:, RR], h_r.height_at(pos))
+    # (the wheel sampler interpolates without height_at's snap to grid points,
+    # which moves a value by at most 1e-9 of a grid step's change)
+    close = dict(rtol=0, atol=1e-12)
+    np.testing.assert_allclose(z[:, FL], h_l.height_at(pos + wb), **close)
+    np.testing.assert_allclose(z[:, RL], h_l.height_at(pos), **close)
+    np.testing.assert_allclose(z[:, FR], h_r.height_at(pos + wb), **close)
+    np.testing.assert_allclose(z[:, RR], h_r.height_at(pos), **close)
     assert not np.allclose(z[:, FL], z[:, FR])
 
 
