@@ -12,7 +12,7 @@ after a warm-up batch that loads numba's caches. It prints the wall and CPU
 time per simulation and the cumulative time of the main parts:
 
 * ``simulate`` (model, cycle kinematics, road, discretization, propagation),
-  of which ``road_inputs_for`` (the road, once per point: shared by the
+  of which ``_wheel_inputs`` (the road, once per point: shared by the
   designs) and ``propagate``;
 * the metrics: ``mean_powers`` and ``ride_metrics`` of
   :class:`~ehsa.simulate.SimulationResult`, of which ``_one_pass`` (the
@@ -50,7 +50,7 @@ JOB_ENV = {
 
 PARTS = {
     "simulate": "simulate.py:.*\\(simulate\\)",
-    "road_inputs_for": "\\(road_inputs_for\\)",
+    "_wheel_inputs": "\\(_wheel_inputs\\)",
     "propagate": "lti.py:.*\\(propagate\\)",
     "mean_powers": "\\(mean_powers\\)",
     "ride_metrics": "\\(ride_metrics\\)",
