@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -448,7 +449,6 @@ class SimulationResult:
 # of the ~1,000 of the full output map), storing no output series but the
 # bounce acceleration (its weighted r.m.s. needs the whole record).
 
-import numba  # noqa: E402  (used by the kernel below only)
 
 #: Power terms of :meth:`SimulationResult.power_series`, in the kernel's row order.
 _POWER_TERMS = ("harvested", "copper_loss", "mechanical_loss", "cable_loss", "viscous_loss", "dissipated")
