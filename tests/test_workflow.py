@@ -19,6 +19,7 @@ SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 CONFIG = ROOT / "config" / "config.yaml"
 TEST_CONFIG = ROOT / ".test" / "config.yaml"
 SWEEP_CONFIG = ROOT / "config" / "sweep.yaml"
+SLURM_PROFILE = ROOT / "workflow" / "profiles" / "slurm" / "config.yaml"
 
 
 def snakemake(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
@@ -250,3 +251,24 @@ def test_sweep_of_an_unknown_cycle_stops_naming_it(tmp_path):
     result = snakemake("--dry-run", "--configfile", str(path))
     assert result.returncode != 0
     assert "ftp75x" in result.stdout + result.stderr
+
+
+# -- the SLURM profile (run end to end on a one-node cluster by .ci/cluster) ---------------
+
+
+def test_slurm_profile_names_only_rules_of_the_workflow():
+    """A renamed rule would silently lose its resources or its group on the cluster."""
+    result = snakemake("--list-rules")
+    assert result.returncode == 0, result.stdout + result.stderr
+    rules = set(result.stdout.split())
+    profile = load(SLURM_PROFILE)
+    named = {
+        "set-resources": set(profile["set-resources"]),
+        "groups": set(profile["groups"]),
+    }
+    for key, names in named.items():
+        assert names, f"{key} names no rule"
+        assert names <= rules, f"{key} names rules the workflow lacks: {sorted(names - rules)}"
+    assert set(profile["groups"].values()) == set(profile["group-components"]), "every group needs its component count"
+    # The sweep's batches are the work to spread over nodes: never grouped.
+    assert "sweep_batch" not in profile["groups"]

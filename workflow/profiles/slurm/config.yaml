@@ -1,17 +1,19 @@
 # Run the study on a SLURM cluster through Snakemake's executor plugin:
-#   pip install snakemake-executor-plugin-slurm
+#   pip install snakemake-executor-plugin-slurm==2.8.0
 #   snakemake --workflow-profile workflow/profiles/slurm [--configfile config/sweep.yaml]
 # Jobs write only their declared outputs and logs, so they run on any node
-# that sees the working directory (a shared filesystem); each job is one
-# `sbatch` (the sweep: one per cycle and road class, ~10-60 s of work each).
+# that sees the working directory (a shared filesystem).
 #
-# Point it at your cluster (on the command line, or in default-resources below):
-#   --default-resources slurm_partition=<partition> slurm_account=<account>
-#       (without them the cluster's default partition is used, and the plugin
-#       guesses the account from sacctmgr/sshare; --slurm-no-account submits
-#       without one);
+# Point it at your cluster:
+#   partition and account: uncomment them in default-resources below (a
+#       --default-resources on the command line replaces that whole list, so
+#       there it must repeat mem_mb, runtime and cpus_per_task). Without a
+#       partition the cluster's default one is used; without an account the
+#       plugin guesses it from sacctmgr/sshare; --slurm-no-account submits
+#       without one;
 #   --set-resources sweep_batch:runtime=60 sweep_batch:mem_mb=4000
-#       to change one rule's request (runtime in minutes, mem_mb in MB);
+#       sweep_batch:slurm_partition=long   changes one rule's request (runtime
+#       in minutes, mem_mb in MB), keeping the others below;
 #   --slurm-status-command squeue   on a cluster without an accounting
 #       database (sacct reports nothing there; keep MinJobAge >= a few minutes);
 #   --jobs N   the most jobs queued at once.
@@ -26,6 +28,8 @@ default-resources:
   mem_mb: 2000
   runtime: 15          # minutes
   cpus_per_task: 1
+  # slurm_partition: <partition>
+  # slurm_account: <account>
 # Per-rule requests (the rules' own `threads`/`resources` are the defaults;
 # these are the measured needs on one core with headroom).
 set-resources:
@@ -53,3 +57,36 @@ set-resources:
   book:
     mem_mb: 2000
     runtime: 15
+
+# Small jobs go to SLURM together: every job costs a trip through the queue
+# and a Snakemake start-up on its node (the plugin's job script), more than
+# most of these rules' own work. The plugin (2.8.0) runs the rules of a group
+# job one after another (each as its own `srun` step), so a group job needs
+# one CPU (`cores: 1`, which also caps every rule at one thread: all of the
+# study's rules use one) and a few group jobs side by side keep a node's CPUs
+# busy:
+#   inputs:    the study's roots (parameters, cycles, roads, DOE, sizing,
+#              trade-off, rule graph), 4 of them per job;
+#   simulate:  the case study's simulations with their aggregation (one job
+#              per cycle, road class and wheel input), and the time series;
+#   notebooks: the book's notebooks, 4 per job (the book is one job of its own).
+# The sweep's batches stay one job each: they are the work worth spreading
+# over nodes. --groups/--group-components on the command line replace these.
+cores: 1
+groups:
+  parameters: inputs
+  cycles: inputs
+  road_inputs: inputs
+  road_psd: inputs
+  doe: inputs
+  sizing: inputs
+  tradeoff: inputs
+  rulegraph: inputs
+  simulate: simulate
+  timeseries: simulate
+  aggregate: simulate
+  notebook: notebooks
+group-components:
+  inputs: 4
+  simulate: 1
+  notebooks: 4
