@@ -506,7 +506,8 @@ class RoadProfile:
 
     Notes
     -----
-    Arrays are made read-only. :meth:`height_at` interpolates linearly and
+    Arrays are made read-only. :meth:`height_at` interpolates with the
+    4-point (cubic) Lagrange formula (:func:`interpolation_response`) and
     refuses distances outside ``[0, length]`` (no periodic wrap: the profile
     is only defined where it was generated).
     """
