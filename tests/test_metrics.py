@@ -20,6 +20,7 @@ from scipy import integrate, signal
 
 from ehsa.metrics import (
     WK_PARAMETERS,
+    _weighted_rms_many,
     crest_factor,
     dynamic_tire_load_ratio,
     peak,
@@ -250,3 +251,33 @@ def test_ride_metrics_accepts_plain_mapping_and_names_missing_series():
         ride_metrics(series, 10.0, comfort=["b"])
     with pytest.raises(ValueError, match="fs"):
         ride_metrics(series, 0.0)
+
+
+@pytest.mark.parametrize("n", [4001, 4000])
+@pytest.mark.parametrize("k", [1, 2, 5])
+def test_weighted_rms_of_many_records_two_per_fft_equals_each_alone(n, k):
+    """The batched a_w of ehsa.sweep.run_batch: pairs of records share a complex FFT, and each must still get its own
+    a_w = rms(weighted_acceleration(record)), whatever the other record's scale and spectrum."""
+    rng = np.random.default_rng(n + k)
+    records = rng.standard_normal((n, k)) * np.array([1.0, 3e3, 1e-4, 0.2, 7.0])[:k] + 0.3
+    if k >= 2:
+        records[:, 1] = np.cumsum(records[:, 1]) * 1e-2  # a random walk: mostly below the 0.4 Hz high pass
+    if k == 5:
+        records[:, 3] = 0.0  # nothing to weight
+    got = _weighted_rms_many(list(records.T), 250.0)
+    want = np.array([rms(weighted_acceleration(records[:, j], 250.0)) if records[:, j].any() else 0.0
+                     for j in range(k)])
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(got, [weighted_rms(records[:, j], 250.0) if records[:, j].any() else 0.0
+                                     for j in range(k)], rtol=1e-12)
+
+
+def test_weighted_rms_of_many_records_refuses_bad_input():
+    with pytest.raises(ValueError, match="records is empty"):
+        _weighted_rms_many([], 100.0)
+    with pytest.raises(ValueError, match=r"records\[1\] must be finite"):
+        _weighted_rms_many([np.ones(3), np.array([0.0, np.nan, 1.0])], 100.0)
+    with pytest.raises(ValueError, match=r"one length: records\[0\] has 10 samples, records\[1\] 9"):
+        _weighted_rms_many([np.ones(10), np.ones(9)], 100.0)
+    with pytest.raises(ValueError, match="fs"):
+        _weighted_rms_many([np.ones(10)], 0.0)

@@ -8,7 +8,6 @@ import pytest
 
 from ehsa.cycles import load_cycle
 from ehsa.harvesters import PAPER_DESIGNS, ViscousDamper
-from ehsa.metrics import _weighted_rms_many, rms, weighted_acceleration, weighted_rms
 from ehsa.road import ROAD_CLASSES
 from ehsa.simulate import simulate
 from ehsa.spectral import POWER_TERMS, cycle_mean_powers
@@ -127,36 +126,6 @@ def test_harvesters_harvest_and_the_baseline_does_not(both):
         assert (t.loc[d, "harvested"] > 0).all()
         # the load takes only part of what the device dissipates (R_e / (R_i + R_e) at most)
         assert (t.loc[d, "harvested"] < t.loc[d, "dissipated"]).all()
-
-
-@pytest.mark.parametrize("n", [4001, 4000])
-@pytest.mark.parametrize("k", [1, 2, 5])
-def test_weighted_rms_of_many_records_two_per_fft_equals_each_alone(n, k):
-    """The batched a_w of run_batch: pairs of records share a complex FFT, and each must still get its own
-    a_w = rms(weighted_acceleration(record)), whatever the other record's scale and spectrum."""
-    rng = np.random.default_rng(n + k)
-    records = rng.standard_normal((n, k)) * np.array([1.0, 3e3, 1e-4, 0.2, 7.0])[:k] + 0.3
-    if k >= 2:
-        records[:, 1] = np.cumsum(records[:, 1]) * 1e-2  # a random walk: mostly below the 0.4 Hz high pass
-    if k == 5:
-        records[:, 3] = 0.0  # nothing to weight
-    got = _weighted_rms_many(list(records.T), 250.0)
-    want = np.array([rms(weighted_acceleration(records[:, j], 250.0)) if records[:, j].any() else 0.0
-                     for j in range(k)])
-    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
-    np.testing.assert_allclose(got, [weighted_rms(records[:, j], 250.0) if records[:, j].any() else 0.0
-                                     for j in range(k)], rtol=1e-12)
-
-
-def test_weighted_rms_of_many_records_refuses_bad_input():
-    with pytest.raises(ValueError, match="records is empty"):
-        _weighted_rms_many([], 100.0)
-    with pytest.raises(ValueError, match=r"records\[1\] must be finite"):
-        _weighted_rms_many([np.ones(3), np.array([0.0, np.nan, 1.0])], 100.0)
-    with pytest.raises(ValueError, match=r"one length: records\[0\] has 10 samples, records\[1\] 9"):
-        _weighted_rms_many([np.ones(10), np.ones(9)], 100.0)
-    with pytest.raises(ValueError, match="fs"):
-        _weighted_rms_many([np.ones(10)], 0.0)
 
 
 def test_a_point_road_is_shared_by_all_designs_and_equals_its_seed(window):
