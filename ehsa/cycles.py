@@ -351,8 +351,7 @@ class DrivingCycle:
         tt = self._times(t)
         return np.asarray(self._accel[self._interval(tt)])
 
-    def kinematics_at(self, t: Any, *, acceleration_out: np.ndarray | None = None
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def kinematics_at(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Speed (m/s), position (m) and acceleration (m/s²) at times ``t`` (s) in one pass.
 
         The values of :meth:`speed_at`, :meth:`position_at` and
@@ -366,10 +365,6 @@ class DrivingCycle:
         t : array_like, 1-D
             Non-decreasing times within ``[time[0], time[-1]]``.
 
-        acceleration_out : numpy.ndarray, optional
-            Float64 array of ``t``'s length (e.g. a column of a simulation's
-            input matrix) to write the acceleration into; it is returned.
-
         Returns
         -------
         speed, position, acceleration : numpy.ndarray
@@ -379,13 +374,7 @@ class DrivingCycle:
         if tt.ndim != 1:
             raise ValueError(f"t must be 1-D, got shape {tt.shape}")
         tt = np.ascontiguousarray(tt)
-        speed, position = np.empty(tt.size), np.empty(tt.size)
-        if acceleration_out is None:
-            accel = np.empty(tt.size)
-        else:
-            accel = acceleration_out
-            if not isinstance(accel, np.ndarray) or accel.dtype != np.float64 or accel.shape != tt.shape:
-                raise ValueError(f"acceleration_out must be a float64 array of shape {tt.shape}")
+        speed, position, accel = np.empty(tt.size), np.empty(tt.size), np.empty(tt.size)
         k = _walk_kinematics(self.time, self.speed, self._dist, self._accel, tt, speed, position, accel)
         if k >= 0:
             raise ValueError(f"t must be non-decreasing; t[{k}]={tt[k]!r} > t[{k + 1}]={tt[k + 1]!r}")
@@ -505,22 +494,28 @@ def _walk_kinematics(time, speed, dist, accel, t, v_out, s_out, a_out):  # pragm
     arithmetic is that of ``numpy.interp`` and :meth:`DrivingCycle.position_at`.
     Returns -1, or the first ``k`` with ``t[k] > t[k+1]``.
     """
-    last = time.size - 2
     i = 0
     for k in range(t.size):
-        tk = t[k]
-        if k + 1 < t.size and t[k + 1] < tk:
+        if k + 1 < t.size and t[k + 1] < t[k]:
             return k
-        while i < last and time[i + 1] <= tk:
-            i += 1
-        h = tk - time[i]
-        if tk == time[i + 1]:
-            v_out[k] = speed[i + 1]
-        else:  # accel[i] is numpy.interp's slope, computed the same way
-            v_out[k] = accel[i] * h + speed[i]
-        s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
-        a_out[k] = accel[i]
+        i = _kinematics_sample(time, speed, dist, accel, i, t[k], k, v_out, s_out, a_out)
     return -1
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _kinematics_sample(time, speed, dist, accel, i, tk, k, v_out, s_out, a_out):  # pragma: no cover
+    """Walk from interval ``i`` to that of ``tk`` and write sample ``k``; returns the interval."""
+    last = time.size - 2
+    while i < last and time[i + 1] <= tk:
+        i += 1
+    h = tk - time[i]
+    if tk == time[i + 1]:
+        v_out[k] = speed[i + 1]
+    else:  # accel[i] is numpy.interp's slope, computed the same way
+        v_out[k] = accel[i] * h + speed[i]
+    s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
+    a_out[k] = accel[i]
+    return i
 
 
 @numba.njit(cache=True, nogil=True, parallel=True)
@@ -545,15 +540,7 @@ def _grid_kinematics(time, speed, dist, accel, t0, dt, t_out, v_out, s_out, a_ou
         for k in range(lo, hi):
             tk = t0 + dt * k
             t_out[k] = tk
-            while i < last and time[i + 1] <= tk:
-                i += 1
-            h = tk - time[i]
-            if tk == time[i + 1]:
-                v_out[k] = speed[i + 1]
-            else:
-                v_out[k] = accel[i] * h + speed[i]
-            s_out[k] = dist[i] + speed[i] * h + 0.5 * accel[i] * h * h
-            a_out[k] = accel[i]
+            i = _kinematics_sample(time, speed, dist, accel, i, tk, k, v_out, s_out, a_out)
 
 
 def uniform_kinematics(cycle: DrivingCycle, sample_rate: float, *, acceleration_out: np.ndarray | None = None):

@@ -362,16 +362,7 @@ def test_kinematics_at_refuses_unsorted_or_outside_times(toy):
         toy.kinematics_at([toy.time[-1] + 1.0])
     with pytest.raises(ValueError, match="1-D"):
         toy.kinematics_at(np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="acceleration_out"):
-        toy.kinematics_at([0.0, 1.0], acceleration_out=np.empty(3))
 
-
-def test_kinematics_at_writes_the_acceleration_into_a_column(toy):
-    t = np.linspace(0.0, 20.0, 401)
-    u = np.full((t.size, 3), np.nan)
-    v, s, a = toy.kinematics_at(t, acceleration_out=u[:, 2])
-    assert a.base is u or a is u[:, 2] or np.shares_memory(a, u)
-    assert np.array_equal(u[:, 2], toy.acceleration_at(t)) and np.all(np.isnan(u[:, :2]))
 
 
 @pytest.mark.parametrize("name, fs", [("wltc_class3b", 500.0), ("us06", 333.3), ("toy", 3.0)])
