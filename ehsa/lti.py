@@ -954,11 +954,9 @@ def propagate(
         st0[0] = xi0
         ends = np.empty((starts.size, n))
         _chunks(*args, True, bool(return_states), u, starts, st0, y, x, ends, last, _BLOCK)
-        # chunk 0 started from ξ0, so its end is already true; the others add Λ^L
-        true = np.empty_like(ends)
+        # chunk 0 started from ξ0, so its end is already true: superpose from a zero ξ0
+        true = _chunk_start_states(disc, modal, ends, np.zeros(n), L)
         true[0] = xi0
-        for c in range(1, starts.size):
-            true[c] = ends[c - 1] if c == 1 else _modal_power(disc.modal, true[c - 1], L) + ends[c - 1]
         _free_corrections(lam_r, sig, om, km.MyT, km.MxT, bool(return_states), starts, N, true,
                           int(horizon), y, x, _BLOCK)
         j = N - 1 - int(starts[-1])  # the final sample's offset in the last chunk
