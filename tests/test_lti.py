@@ -49,9 +49,14 @@ def random_stable_system(n, m, p, seed, *, stiff=True, light_zeta=0.02, with_lig
     while k < n:
         blocks.append(np.array([[-rng.uniform(1.0, 50.0)]]))
         k += 1
-    Ad = scipy.linalg.block_diag(*blocks)
+    return _hidden_modes(blocks, m, p, rng)
+
+
+def _hidden_modes(blocks, m, p, rng):
+    """(A, B, C, D) with A the block-diagonal ``blocks`` under a random similarity; dense B, C, D."""
+    n = sum(b.shape[0] for b in blocks)
     S = rng.standard_normal((n, n)) + 3.0 * np.eye(n)
-    A = S @ Ad @ np.linalg.inv(S)
+    A = S @ scipy.linalg.block_diag(*blocks) @ np.linalg.inv(S)
     B = rng.standard_normal((n, m))
     C = rng.standard_normal((p, n))
     D = 0.1 * rng.standard_normal((p, m))
@@ -107,9 +112,7 @@ def fast_decaying_system(n, m, p, seed):
     while k < n:
         blocks.append(np.array([[-rng.uniform(20.0, 100.0)]]))
         k += 1
-    S = rng.standard_normal((n, n)) + 3.0 * np.eye(n)
-    A = S @ scipy.linalg.block_diag(*blocks) @ np.linalg.inv(S)
-    return A, rng.standard_normal((n, m)), rng.standard_normal((p, n)), 0.1 * rng.standard_normal((p, m))
+    return _hidden_modes(blocks, m, p, rng)
 
 
 def test_one_pass_scheme_matches_lsim_and_the_two_pass_scheme():
