@@ -24,6 +24,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ._kernels_simulation import LANES as _LANES, block_outputs, weighted_block
+
 # Element kinds (ehsa.nonlinear builds the tables).
 RECT = 0  # rectifier + battery, generator with inductance: g in V0 Sgn(i), y = (i,)
 RECT0 = 1  # rectifier, no inductance: g = sat(e, V0), y = (e,) the back-EMF
@@ -479,3 +481,231 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                 modes[k + 1, e] = mode[e]
                 if el_aux[e] >= 0:
                     out[k + 1, el_aux[e]] = dR[e] + el_par[e, 2]
+
+
+# -- the summaries of a run in one compiled pass ----------------------------------------------------------------
+
+#: Quantities per corner the summary pass reads (rows ``q * nc + j`` of its output rows), in this order.
+SUMMARY_OUTPUTS = ("current", "strut_velocity", "strut_acceleration", "drive_velocity", "drive_acceleration",
+                   "device_force", "strut_displacement", "tire_force", "wheel_velocity", "stop_force",
+                   "load_resistance")
+#: The power terms the pass sums, in the order of :data:`ehsa.nonlinear.POWER_TERMS`.
+SUMMARY_TERMS = ("harvested", "battery_stored", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss",
+                 "viscous_loss", "clutch_loss", "stop_loss", "dissipated")
+#: Per-corner constants of the power terms (columns of ``coef``).
+SUMMARY_COEFFICIENTS = ("internal_resistance", "harvest_i2", "bus_voltage", "controlled", "diode_drops",
+                        "input_mass_loss", "drive_mass_loss", "force_constant_loss", "clutch_drag",
+                        "series_damping", "viscous_damping", "stop_stiffness", "bump_clearance",
+                        "rebound_clearance", "has_stops")
+#: Entries of the pass's integer layout: corners, acceleration channels, pitch-velocity row (-1: none),
+#: first acceleration-channel row (3 rows per channel: acceleration, rate, feedthrough), column of the
+#: longitudinal acceleration in the inputs (-1: none).
+SUMMARY_LAYOUT = ("nc", "nacc", "row_pitch_velocity", "row_acceleration", "col_accel_x")
+
+
+@numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
+def summary_pass(z, u, modes, weight, xp, xi, xv, up, ui, uv, lay, coef, tyre_col, s0, dt, acoef, kt, wl, ws, wo,
+                 wf, wc, wr):
+    """Every summary of a nonlinear run in one pass over its augmented states ``z`` (N, nz).
+
+    Rows (CSR ``xp, xi, xv`` over ``z``, ``up, ui, uv`` over ``u``): quantity
+    ``q`` of :data:`SUMMARY_OUTPUTS` at corner ``j`` in row ``q * nc + j``,
+    then the pitch velocity, then three rows per acceleration channel (as
+    ``ehsa._kernels_simulation.accumulate``: the acceleration, its rate, its
+    feedthrough), in the layout :data:`SUMMARY_LAYOUT` says. The output rows
+    of a block come from ``ehsa._kernels_simulation.block_outputs`` and the
+    W_k weighting from its ``weighted_block``: the linear pass's machinery.
+    ``coef`` (nc, len(SUMMARY_COEFFICIENTS)); ``tyre_col`` (nc,) the column
+    of each corner's tyre element in ``modes`` (-1: no lift-off); ``s0``
+    (nc,) the strut displacements at the start.
+
+    Returns ``sums`` (2 * nt * nc,): the power terms of
+    :data:`SUMMARY_TERMS` summed over all samples (row ``t * nc + j``) then
+    over the moving ones (``weight``); ``ends`` (2, nt * nc) their first and
+    last values; ``ride`` (3, nc): the sums of the squared tyre force and of
+    the squared travel about ``s0``, the largest |travel|; ``channels``
+    (nacc, 4) the sums of a², a_w², a_w⁴ and the largest |a|; ``audit``
+    (nc + 3,): the road's work on each tyre (trapezoid with the
+    Euler-Maclaurin end correction while the tyre is on the road), the sum of
+    the pitch moment's power and its first and last values. Each sum is kept
+    as ``LANES`` partial sums in sample order, added at the end.
+    """
+    N, nz = z.shape
+    m = u.shape[1]
+    nc = lay[0]
+    nacc = lay[1]
+    rpv = lay[2]
+    racc = lay[3]
+    acol = lay[4]
+    nt = 10
+    B = _LANES
+    nrow = xp.shape[0] - 1
+    nw = wc.shape[0]
+    xt = np.zeros((nz, B))
+    ut = np.zeros((m, B))
+    y = np.zeros((nrow, B))
+    part = np.zeros((2 * nt * nc, B))
+    pt = np.zeros((nt, B))
+    ends = np.zeros((2, nt * nc))
+    ride = np.zeros((2 * nc, B))
+    peak = np.zeros((nc, B))
+    chan = np.zeros((nacc, 3, B))
+    chanpk = np.zeros((nacc, B))
+    road = np.zeros((nc, B))
+    accin = np.zeros(B)
+    acc_ends = np.zeros(2)
+    wst = np.zeros((nacc, nw))
+    carry = np.zeros((nacc, 3))
+    carry_t = np.zeros((nc, 4))
+    q = np.zeros((4, B))
+    wb = np.zeros((nw, B))
+    aw = np.zeros(B)
+    on = np.ones(B)
+    mov = nt * nc
+    c12 = dt / 12.0
+    for k0 in range(0, N, B):
+        L = min(B, N - k0)
+        block_outputs(z, k0, L, u, k0, xp, xi, xv, up, ui, uv, xt, ut, y)
+        w = weight[k0 : k0 + L]
+        for j in range(nc):
+            yi, yv, ya_s = y[j], y[nc + j], y[2 * nc + j]
+            yvd, yad, yf = y[3 * nc + j], y[4 * nc + j], y[5 * nc + j]
+            ys, ytf, ywv = y[6 * nc + j], y[7 * nc + j], y[8 * nc + j]
+            yst, yre = y[9 * nc + j], y[10 * nc + j]
+            ri, hr, vb, hc, dv = coef[j, 0], coef[j, 1], coef[j, 2], coef[j, 3], coef[j, 4]
+            ca, cd, ci, drag, cs, cv = coef[j, 5], coef[j, 6], coef[j, 7], coef[j, 8], coef[j, 9], coef[j, 10]
+            kst, cb, cr, has_stop = coef[j, 11], coef[j, 12], coef[j, 13], coef[j, 14]
+            for kk in range(L):
+                i = yi[kk]
+                v = yv[kk]
+                vd = yvd[kk]
+                i2 = i * i
+                ai = abs(i)
+                pt[0, kk] = hr * i2 + vb * ai + hc * yre[kk] * i2
+                pt[1, kk] = vb * ai
+                pt[2, kk] = ri * i2
+                pt[3, kk] = dv * ai
+                pt[4, kk] = ca * ya_s[kk] * v + cd * yad[kk] * vd + ci * i * vd
+                dm = v - vd
+                dp = vd + v
+                pt[5, kk] = cs * (dm * dm)
+                pt[6, kk] = cv * (v * v)
+                pt[7, kk] = drag * (dm * dm + dp * dp)
+                if has_stop != 0.0:
+                    s = ys[kk]
+                    db = max(-s - cb, 0.0)
+                    dr = max(s - cr, 0.0)
+                    pt[8, kk] = (yst[kk] - kst * (dr - db)) * v
+                else:
+                    pt[8, kk] = 0.0
+                pt[9, kk] = yf[kk] * v
+            for t in range(nt):
+                r = t * nc + j
+                a = part[r]
+                am = part[mov + r]
+                p = pt[t]
+                for kk in range(L):
+                    a[kk] += p[kk]
+                    am[kk] += w[kk] * p[kk]
+                if k0 == 0:
+                    ends[0, r] = p[0]
+                if k0 + L == N:
+                    ends[1, r] = p[L - 1]
+            # ride: tyre force and travel
+            tt = ride[j]
+            ss = ride[nc + j]
+            pk = peak[j]
+            sj = s0[j]
+            for kk in range(L):
+                tf = ytf[kk]
+                tt[kk] += tf * tf
+                d = ys[kk] - sj
+                ss[kk] += d * d
+                pk[kk] = max(pk[kk], abs(d))
+            # audit: the road's work on the tyre, step k-1 -> k in lane (k - 1) mod LANES
+            tc = tyre_col[j]
+            for kk in range(L):
+                on[kk] = 1.0 if tc < 0 else (1.0 if modes[k0 + kk, tc] == 0 else 0.0)
+            uj = ut[j]
+            rd = road[j]
+            ktj = kt[j]
+            for kk in range(1, L):
+                du = uj[kk] - uj[kk - 1]
+                rdot = du / dt
+                slope0 = on[kk - 1] * ktj * (rdot - ywv[kk - 1])
+                slope1 = on[kk] * ktj * (rdot - ywv[kk])
+                rd[kk - 1] += du * (0.5 * (ytf[kk - 1] + ytf[kk]) - c12 * (slope1 - slope0))
+            if k0 > 0:
+                du = uj[0] - carry_t[j, 2]
+                rdot = du / dt
+                slope0 = carry_t[j, 3] * ktj * (rdot - carry_t[j, 1])
+                slope1 = on[0] * ktj * (rdot - ywv[0])
+                rd[B - 1] += du * (0.5 * (carry_t[j, 0] + ytf[0]) - c12 * (slope1 - slope0))
+            carry_t[j, 0] = ytf[L - 1]
+            carry_t[j, 1] = ywv[L - 1]
+            carry_t[j, 2] = uj[L - 1]
+            carry_t[j, 3] = on[L - 1]
+        # acceleration channels: the linear pass's weighting of a cubic Hermite input
+        for ch in range(nacc):
+            ya = y[racc + 3 * ch]
+            a2 = chan[ch, 0]
+            apk = chanpk[ch]
+            for kk in range(L):
+                a = ya[kk]
+                a2[kk] += a * a
+                apk[kk] = max(apk[kk], abs(a))
+            weighted_block(ya, y[racc + 3 * ch + 1], y[racc + 3 * ch + 2], L, k0, dt, wl, ws, wo, wf, wc, wr,
+                           wst[ch], carry[ch], q, wb, aw)
+            w2 = chan[ch, 1]
+            w4 = chan[ch, 2]
+            for kk in range(L):
+                t2 = aw[kk] * aw[kk]
+                w2[kk] += t2
+                w4[kk] += t2 * t2
+        if rpv >= 0:
+            ypv = y[rpv]
+            ua = ut[acol]
+            for kk in range(L):
+                p = acoef * ua[kk] * ypv[kk]
+                accin[kk] += p
+                if k0 + kk == 0:
+                    acc_ends[0] = p
+                if k0 + kk == N - 1:
+                    acc_ends[1] = p
+    sums = np.zeros(2 * nt * nc)
+    for r in range(2 * nt * nc):
+        t = 0.0
+        for kk in range(B):
+            t += part[r, kk]
+        sums[r] = t
+    rides = np.zeros((3, nc))
+    for j in range(nc):
+        t = 0.0
+        t2 = 0.0
+        for kk in range(B):
+            t += ride[j, kk]
+            t2 += ride[nc + j, kk]
+        rides[0, j] = t
+        rides[1, j] = t2
+        rides[2, j] = np.max(peak[j])
+    channels = np.zeros((nacc, 4))
+    for ch in range(nacc):
+        for i in range(3):
+            t = 0.0
+            for kk in range(B):
+                t += chan[ch, i, kk]
+            channels[ch, i] = t
+        channels[ch, 3] = np.max(chanpk[ch])
+    audit = np.zeros(nc + 3)
+    for j in range(nc):
+        t = 0.0
+        for kk in range(B):
+            t += road[j, kk]
+        audit[j] = t
+    t = 0.0
+    for kk in range(B):
+        t += accin[kk]
+    audit[nc] = t
+    audit[nc + 1] = acc_ends[0]
+    audit[nc + 2] = acc_ends[1]
+    return sums, ends, rides, channels, audit

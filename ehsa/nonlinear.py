@@ -133,12 +133,14 @@ __all__ = [
     "assemble_nonlinear",
     "is_nonlinear",
     "propagate",
+    "summary_pass",
 ]
 
 #: Power terms of :meth:`NonlinearResults.power_series`, per corner, W.
 POWER_TERMS = ("harvested", "battery_stored", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss",
                "viscous_loss", "clutch_loss", "stop_loss", "dissipated")
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
+assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
 _SPENT = ("harvested", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss", "viscous_loss",
           "clutch_loss", "stop_loss")
 
@@ -334,6 +336,145 @@ class NonlinearModel:
         )
         self._cache[key] = tabs
         return tabs
+
+
+def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -> dict:
+    """The arguments of ``ehsa._kernels_nonlinear.summary_pass`` for ``model`` (cached per rate and seats).
+
+    The output rows of :data:`ehsa._kernels_nonlinear.SUMMARY_OUTPUTS` at
+    every corner (a zero row where a corner has no such output), the pitch
+    velocity, and per acceleration channel (the CoG's bounce, then one per
+    seat) the acceleration ``a = c_x x + c_g g + D u``, its rate
+    ``c_x (A x + B u + E g)`` and its feedthrough ``c_g g + D u``: the
+    Hermite data of the linear pass's weighting filter
+    (:func:`ehsa.metrics.discrete_weighting`), whose differences from sample
+    to sample carry the inputs' and the channels' share of the rate (exact
+    for the first-order-held channels, whose value is linear over a step;
+    the clutch forces, held constant over a step, jump at the samples).
+    """
+    from .metrics import discrete_weighting
+
+    key = ("<summary tables>", float(sample_rate), seats)
+    out = model._cache.get(key)
+    if out is not None:
+        return out
+    labels = model.output_labels
+    nz = len(model.state_labels)
+    n, ng = model.n_states, model.n_channels
+    m = model.B.shape[1]
+    rows_c, rows_d = [], []
+    for q in _k.SUMMARY_OUTPUTS:
+        for c in model.corners:
+            lab = f"{q}_{c}"
+            if lab in labels:
+                rows_c.append(model.C[labels.index(lab)])
+                rows_d.append(model.D[labels.index(lab)])
+            else:
+                rows_c.append(np.zeros(nz))
+                rows_d.append(np.zeros(m))
+    pitch = bool(model.pitch_from_acceleration and "accel_x" in model.input_labels)
+    if pitch:
+        rows_c.append(model.C[labels.index("pitch_velocity")])
+        rows_d.append(model.D[labels.index("pitch_velocity")])
+    row_acc = len(rows_c)
+
+    def channel(weights):
+        if len(weights) == 1:  # the output itself, to the bit
+            ca, da = model.C[labels.index(weights[0][0])], model.D[labels.index(weights[0][0])]
+        else:
+            ca = sum(w * model.C[labels.index(lab)] for lab, w in weights)
+            da = sum(w * model.D[labels.index(lab)] for lab, w in weights)
+        cx, cg = ca[:n], ca[n : n + ng]
+        rate = np.concatenate([cx @ model.A, cx @ model.E, np.zeros(nz - n - ng)])
+        feed = np.concatenate([np.zeros(n), cg, np.zeros(nz - n - ng)])
+        return [(ca, da), (rate, cx @ model.B), (feed, da)]
+
+    chans = [channel([("bounce_acceleration", 1.0)])]
+    for x, y in seats:
+        if "pitch_acceleration" in labels:
+            chans.append(channel([("bounce_acceleration", 1.0), ("pitch_acceleration", -x), ("roll_acceleration", y)]))
+        else:
+            chans.append(channel([("bounce_acceleration", 1.0)]))
+    for ch in chans:
+        for c_row, d_row in ch:
+            rows_c.append(c_row)
+            rows_d.append(d_row)
+    coef = np.zeros((len(model.corners), len(_k.SUMMARY_COEFFICIENTS)))
+    tyre_col = np.full(len(model.corners), -1, dtype=np.int64)
+    for j, (info, nli) in enumerate(zip(model.corner_info, model.nonlinear_info)):
+        col = dict(zip(_k.SUMMARY_COEFFICIENTS, range(coef.shape[1])))
+        ld = nli["load"]
+        if ld is not None:
+            coef[j, col["internal_resistance"]] = ld["internal_resistance"]
+            if ld["kind"] == "rectifier_battery":
+                coef[j, col["harvest_i2"]] = ld["load_resistance"]
+                coef[j, col["bus_voltage"]] = ld["bus_voltage"]
+                coef[j, col["diode_drops"]] = 2.0 * ld["diode_drop"]
+            elif ld["kind"] == "controlled":
+                coef[j, col["controlled"]] = 1.0
+            else:
+                coef[j, col["harvest_i2"]] = ld["load_resistance"]
+        mi = nli["motion_rectifier"]
+        coef[j, col["force_constant_loss"]] = info.force_constant - info.emf_constant
+        if mi is not None:
+            coef[j, col["input_mass_loss"]] = mi["input_mass"] - mi["input_ideal_mass"]
+            coef[j, col["drive_mass_loss"]] = mi["flywheel_mass"] - mi["flywheel_ideal_mass"]
+            coef[j, col["clutch_drag"]] = mi["drag"]
+        else:
+            coef[j, col["drive_mass_loss"]] = info.reflected_mass - info.ideal_mass
+        if info.has_drive_dof:
+            coef[j, col["series_damping"]] = info.series_damping
+        coef[j, col["viscous_damping"]] = info.viscous_damping
+        if nli["channels"].get("stop") is not None:
+            coef[j, col["stop_stiffness"]] = nli["limits"]["bump_stops"]["stiffness"]
+            coef[j, col["bump_clearance"]] = nli["bump_clearance"]
+            coef[j, col["rebound_clearance"]] = nli["rebound_clearance"]
+            coef[j, col["has_stops"]] = 1.0
+        if nli["channels"].get("tyre") is not None:
+            tyre_col[j] = model.element_labels.index(f"tyre_{model.corners[j]}")
+    veh = model.vehicle
+    lay = np.array([len(model.corners), len(chans), row_acc - 1 if pitch else -1, row_acc,
+                    model.input_labels.index("accel_x") if pitch else -1], dtype=np.int64)
+    assert len(lay) == len(_k.SUMMARY_LAYOUT)
+    dw = discrete_weighting(float(sample_rate))
+    C, D = np.array(rows_c), np.array(rows_d)
+    xp, xi, xv = _csr(C)
+    up, ui, uv = _csr(D)
+    s_rows = np.array([model.C[labels.index(f"strut_displacement_{c}")] for c in model.corners])
+    out = dict(rows=(xp, xi, xv, up, ui, uv), lay=lay, coef=np.ascontiguousarray(coef), tyre_col=tyre_col,
+               dt=1.0 / float(sample_rate), acoef=float(-veh.sprung_mass * veh.cog_height) if pitch else 0.0,
+               kt=np.array([nli["tire_stiffness"] for nli in model.nonlinear_info], dtype=float),
+               filt=(dw.lam_real, dw.sigma, dw.omega, dw.forcing, dw.output, dw.rest), s_rows=s_rows)
+    model._cache[key] = out
+    return out
+
+
+def summary_pass(model: "NonlinearModel", z, u, modes, moving, sample_rate: float, seats: tuple = ()) -> dict:
+    """Every summary of a nonlinear run from its states, in one compiled pass (``ehsa._kernels_nonlinear``).
+
+    Returns a dict: ``all``, ``moving`` (len(POWER_TERMS), nc) the power
+    terms summed over all samples and over the moving ones, ``first``,
+    ``last`` their values at the ends; ``tire_sq``, ``travel_sq``,
+    ``travel_peak`` (nc,); ``channels`` (1 + seats, 4) the sums of a², a_w²,
+    a_w⁴ and the largest |a| of the CoG's and each seat's vertical
+    acceleration; ``road_work`` (nc,), ``accel_power`` and its
+    ``accel_power_first``, ``accel_power_last``; ``n``, ``n_moving``,
+    ``seats``.
+    """
+    t = _summary_tables(model, sample_rate, tuple(seats))
+    z = np.ascontiguousarray(z, dtype=float)
+    u = np.ascontiguousarray(u, dtype=float)
+    weight = np.ascontiguousarray(moving, dtype=float)
+    s0 = t["s_rows"] @ z[0]
+    sums, ends, ride, channels, audit = _k.summary_pass(
+        z, u, np.ascontiguousarray(modes), weight, *t["rows"], t["lay"], t["coef"], t["tyre_col"], s0, t["dt"],
+        t["acoef"], t["kt"], *t["filt"])
+    nt, nc = len(POWER_TERMS), len(model.corners)
+    return dict(all=sums[: nt * nc].reshape(nt, nc), moving=sums[nt * nc :].reshape(nt, nc),
+                first=ends[0].reshape(nt, nc), last=ends[1].reshape(nt, nc), tire_sq=ride[0], travel_sq=ride[1],
+                travel_peak=ride[2], channels=channels, road_work=audit[:nc], accel_power=float(audit[nc]),
+                accel_power_first=float(audit[nc + 1]), accel_power_last=float(audit[nc + 2]), n=int(z.shape[0]),
+                n_moving=int(np.count_nonzero(weight)), seats=tuple(seats))
 
 
 def _load_info(d, j):
@@ -917,16 +1058,33 @@ class NonlinearResults:
         cols = {f"{t}_{c}": P[t][:, j] for j, c in enumerate(self.corners) for t in POWER_TERMS}
         return pd.DataFrame(cols, index=pd.Index(self.time, name="time_s"))
 
+    def _summary(self, seat: tuple | None = None) -> dict:
+        """The run's summaries from one compiled pass over its states (:func:`summary_pass`; cached).
+
+        The pass covers the CoG and the seats given to :func:`ehsa.simulation.simulate`;
+        another ``seat`` runs it once more with that seat's channel.
+        """
+        seats = tuple(self.meta.get("seats", ()))
+        if seat is not None and seat not in seats:
+            seats = (seat,)
+        key = ("<nonlinear summary>", seats)
+        out = self._cache.get(key)
+        if out is None:
+            out = summary_pass(self.model, self.states, self.inputs, self.modes, self.moving, self.sample_rate,
+                               seats)
+            self._cache[key] = out
+        return out
+
+    @property
+    def distance(self) -> float:
+        """Distance driven over the run, m."""
+        return float(self.position[-1] - self.position[0])
+
     def _energies(self) -> dict:
-        """Energy of each power term over the whole run, term -> (ncorner,), J (trapezoidal rule)."""
-        out = self._cache.get("<nonlinear energies>")
-        if out is not None:
-            return out
-        P = self._powers()
+        """Energy of each power term over the whole run, term -> (ncorner,), J (trapezoidal rule on the samples)."""
+        s = self._summary()
         dt = 1.0 / self.sample_rate
-        E = {t: dt * (P[t].sum(axis=0) - 0.5 * (P[t][0] + P[t][-1])) for t in POWER_TERMS}
-        self._cache["<nonlinear energies>"] = E
-        return E
+        return {t: dt * (s["all"][k] - 0.5 * (s["first"][k] + s["last"][k])) for k, t in enumerate(POWER_TERMS)}
 
     def mean_powers(self, moving_only: bool = True) -> pd.DataFrame:
         """Mean powers per corner and the energies over the run.
@@ -938,15 +1096,21 @@ class NonlinearResults:
             over the moving samples, or all with ``moving_only=False``), then
             ``energy_Wh`` (delivered to the load over the whole run),
             ``battery_energy_Wh`` (stored in the battery) and ``Wh_per_km``.
+
+        Notes
+        -----
+        The terms of :meth:`power_series`, averaged without forming them: one
+        compiled pass over the states (:func:`summary_pass`), shared with
+        :meth:`ride_metrics` and :meth:`energy_audit`.
         """
-        P = self._powers()
-        w = self.moving if moving_only else np.ones(self.time.size, dtype=bool)
-        n = int(np.count_nonzero(w))
+        s = self._summary()
+        n = s["n_moving"] if moving_only else s["n"]
         if n == 0:
             raise ValueError("the vehicle never moves in this run: no moving-time mean exists")
-        table = {t: P[t][w].sum(axis=0) / n for t in POWER_TERMS}
+        sums = s["moving"] if moving_only else s["all"]
+        table = {t: sums[k] / n for k, t in enumerate(POWER_TERMS)}
         E = self._energies()
-        km = (self.position[-1] - self.position[0]) / 1000.0
+        km = self.distance / 1000.0
         table["energy_Wh"] = E["harvested"] / 3600.0
         table["battery_energy_Wh"] = E["battery_stored"] / 3600.0
         table["Wh_per_km"] = table["energy_Wh"] / km if km > 0 else np.full(len(self.corners), np.nan)
@@ -1011,32 +1175,14 @@ class NonlinearResults:
         ``relative_residual`` its ratio to the input. ``battery_stored`` (the
         part of ``harvested`` the battery keeps) is reported beside them.
         Integrals by the trapezoidal rule on the samples, as for a linear run
-        (:meth:`ehsa.simulation.SimulationResult.energy_audit`).
+        (:meth:`ehsa.simulation.SimulationResult.energy_audit`; the road's
+        work with the tyre force's Euler-Maclaurin end correction while the
+        tyre is on the road), summed in the compiled pass (:func:`summary_pass`).
         """
         dt = 1.0 / self.sample_rate
-        m = self.model
-        extra = ["pitch_velocity"] if "pitch_velocity" in self.output_labels else []
-        self.series(*[f"{q}_{c}" for c in self.corners for q in ("tire_force", "wheel_velocity")], *extra)
-        road_in = 0.0
-        for j, nli in enumerate(m.nonlinear_info):
-            c = nli["corner"]
-            f = self[f"tire_force_{c}"]
-            zu_dot = self[f"wheel_velocity_{c}"]
-            r = self.inputs[:, j]
-            rdot = np.diff(r) / dt
-            # in contact the tyre force has slope k_t (r_dot - zu_dot): the trapezoid's Euler-Maclaurin
-            # end correction; off the road it is constant
-            slope = m.corner_info[j].tire_stiffness * (rdot[None, :] - np.vstack([zu_dot[:-1], zu_dot[1:]]))
-            if nli["channels"].get("tyre") is not None:
-                on = self.modes[:, m.element_labels.index(f"tyre_{c}")] == 0
-                slope = slope * np.vstack([on[:-1], on[1:]])
-            f_int = 0.5 * dt * (f[1:] + f[:-1]) - dt**2 / 12.0 * (slope[1] - slope[0])
-            road_in += float(np.sum(rdot * f_int))
-        acc_in = 0.0
-        if "accel_x" in self.input_labels and m.pitch_from_acceleration:
-            veh = m.vehicle
-            p = -veh.sprung_mass * veh.cog_height * self["accel_x"] * self["pitch_velocity"]
-            acc_in = float(np.trapezoid(p, dx=dt))
+        sm = self._summary()
+        road_in = float(np.sum(sm["road_work"]))
+        acc_in = float(dt * (sm["accel_power"] - 0.5 * (sm["accel_power_first"] + sm["accel_power_last"])))
         E = self._energies()
         out = {"road_input": road_in, "acceleration_input": acc_in}
         for t in _SPENT:

@@ -518,21 +518,34 @@ class NonlinearSimulationResult(NonlinearResults, SimulationResult):
     def ride_metrics(self, seat: tuple[float, float] | None = None, *, weighted: bool = True) -> pd.Series:
         """Ride-comfort and road-holding metrics of the run, as :meth:`SimulationResult.ride_metrics`.
 
-        From the run's series (:meth:`ehsa.metrics.RideRecord.from_series`):
-        the W_k weighting by the FFT definition. The linear path's compiled
-        filter interpolates the acceleration with its rate from the model's
-        equations, which the elements' switching breaks.
+        From the compiled pass over the run's states
+        (:func:`ehsa.nonlinear.summary_pass`), with the linear path's W_k
+        filter (:func:`ehsa.metrics.discrete_weighting`) on the cubic Hermite
+        interpolant of the acceleration and its rate; the rate's share from
+        the elements' channels is their change over each step (exact for
+        channels linear over a step; a motion rectifier's clutch force, held
+        constant over a step, jumps at the samples and is spread over the
+        step). Within the tolerance of the linear path against the FFT
+        definition (:func:`ehsa.metrics.weighted_rms`; ``tests/test_nonlinear.py``).
         """
-        corners = self.corners
-        static = np.asarray(self.model.static_tire_load, dtype=float)
-        self.series("bounce_acceleration", *[f"{q}_{c}" for c in corners for q in ("tire_force", "strut_displacement")])
-        record = RideRecord.from_series(
-            self.sample_rate,
-            self["bounce_acceleration"],
-            {c: self[f"tire_force_{c}"] for c in corners},
-            dict(zip(corners, static)),
-            {c: self[f"strut_displacement_{c}"] - self.initial_state_strut(j) for j, c in enumerate(corners)},
-            seat_acceleration=None if seat is None else self.body_acceleration_at(*seat),
+        key = None if seat is None else _seat_key(seat)
+        s = self._summary(key)
+        n = s["n"]
+
+        def sums(row):
+            return AccelerationSums(samples=n, sq=float(row[0]), peak=float(row[3]), weighted_sq=float(row[1]),
+                                    weighted_4th=float(row[2]))
+
+        record = RideRecord(
+            fs=self.sample_rate,
+            samples=n,
+            body=sums(s["channels"][0]),
+            corners=self.corners,
+            static_tire_load=np.asarray(self.model.static_tire_load, dtype=float),
+            tire_force_sq=s["tire_sq"],
+            travel_sq=s["travel_sq"],
+            travel_peak=s["travel_peak"],
+            seat=None if key is None else sums(s["channels"][1 + s["seats"].index(key)]),
         )
         return pd.Series(_ride_metrics(record, weighted=weighted), name="ride_metrics")
 

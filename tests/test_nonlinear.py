@@ -14,6 +14,7 @@ from ehsa.generator import MAXON_218010
 from ehsa.harvesters import PAPER_DESIGNS, ViscousDamper
 from ehsa.limits import BumpStops, SuspensionLimits
 from ehsa.loads import ControlledLoad, RectifierBattery
+from ehsa.metrics import RideRecord, ride_metrics, weighted_acceleration
 from ehsa.model import assemble
 from ehsa.simulation import NonlinearSimulationResult, SimulationResult, simulate
 from ehsa.vehicle import TWIZY_45
@@ -305,6 +306,79 @@ def test_nonlinear_runs_are_deterministic_and_report_mean_powers(wltc_slice):
     rm = a.ride_metrics()
     assert rm["cog_aw"] > 0 and np.isfinite(rm["tire_load_ratio_max"])
     assert "load_resistance_FR" in a.to_pandas()
+
+
+def _plain_summaries(r):
+    """The summaries of a nonlinear run by their definitions, in plain numpy on its time series (the oracle)."""
+    P = r.power_series()
+    w = r.moving
+    dt = 1.0 / r.sample_rate
+    means = {col: P[col].to_numpy()[w].mean() for col in P}
+    means_all = {col: P[col].to_numpy().mean() for col in P}
+    energy = {col: np.trapezoid(P[col].to_numpy(), dx=dt) for col in P}
+    m = r.model
+    road = 0.0
+    for j, c in enumerate(r.corners):
+        f, zu, rj = r[f"tire_force_{c}"], r[f"wheel_velocity_{c}"], r.inputs[:, j]
+        rdot = np.diff(rj) / dt
+        slope = m.corner_info[j].tire_stiffness * (rdot[None, :] - np.vstack([zu[:-1], zu[1:]]))
+        if f"tyre_{c}" in m.element_labels:  # off the road the tyre force is constant: no end correction
+            on = r.modes[:, m.element_labels.index(f"tyre_{c}")] == 0
+            slope = slope * np.vstack([on[:-1], on[1:]])
+        road += np.sum(rdot * (0.5 * dt * (f[1:] + f[:-1]) - dt**2 / 12.0 * (slope[1] - slope[0])))
+    veh = m.vehicle
+    acc = np.trapezoid(-veh.sprung_mass * veh.cog_height * r["accel_x"] * r["pitch_velocity"], dx=dt)
+    corners = r.corners
+    record = RideRecord.from_series(  # the W_k weighting by the FFT definition
+        r.sample_rate, r["bounce_acceleration"], {c: r[f"tire_force_{c}"] for c in corners},
+        dict(zip(corners, m.static_tire_load)),
+        {c: r[f"strut_displacement_{c}"] - r.initial_state_strut(j) for j, c in enumerate(corners)},
+        seat_acceleration=r.body_acceleration_at(0.3, -0.2))
+    return means, means_all, energy, road + acc, ride_metrics(record)
+
+
+@pytest.mark.parametrize("road_class", ["C", "E"])
+def test_the_compiled_summaries_follow_their_definitions(road_class, wltc_slice):
+    devs, lim = every_element()
+    r = simulate(TWIZY_45, devs, wltc_slice, road_class=road_class, seed=5, limits=lim)
+    means, means_all, energy, road_input, ride = _plain_summaries(r)
+    for moving_only, want in ((True, means), (False, means_all)):
+        mp = r.mean_powers(moving_only)
+        for c in r.corners:
+            scale = abs(means[f"dissipated_{c}"]) + abs(means[f"harvested_{c}"])
+            for t in nonlinear.POWER_TERMS:
+                assert mp.loc[c, t] == pytest.approx(want[f"{t}_{c}"], rel=1e-12, abs=1e-13 * scale), (c, t)
+    mp = r.mean_powers()
+    for c in r.corners:
+        assert mp.loc[c, "energy_Wh"] * 3600 == pytest.approx(energy[f"harvested_{c}"], rel=1e-12)
+        assert mp.loc[c, "battery_energy_Wh"] * 3600 == pytest.approx(energy[f"battery_stored_{c}"], rel=1e-12,
+                                                                       abs=1e-15)
+    audit = r.energy_audit()
+    assert audit["road_input"] + audit["acceleration_input"] == pytest.approx(road_input, rel=1e-12)
+    for t in ("harvested", "copper_loss", "diode_loss", "clutch_loss", "stop_loss"):
+        assert audit[t] == pytest.approx(sum(energy[f"{t}_{c}"] for c in r.corners), rel=1e-12, abs=1e-12), t
+    got = r.ride_metrics(seat=(0.3, -0.2))
+    assert set(got.index) == set(ride) | {"tire_load_ratio_max", "travel_rms_max", "travel_peak_max"}
+    for k, value in ride.items():
+        # the compiled pass weights the Hermite interpolant causally, the FFT the record taken as periodic
+        # (here from mid-drive to mid-drive): the linear path's tolerance for that comparison
+        tol = 5e-3 if k.endswith(("_aw", "_vdv")) else 1e-10
+        assert got[k] == pytest.approx(value, rel=tol), k
+    assert got["cog_aw"] != got["seat_aw"]
+    assert r.ride_metrics(weighted=False).to_dict() == r.ride_metrics().drop(["cog_aw", "cog_vdv"]).to_dict()
+
+
+@pytest.mark.parametrize("load", ["rectifier", "motion_rectifier", "controlled"])
+def test_weighted_metrics_of_a_nonlinear_run_from_rest_agree_with_the_fft_definition(load):
+    # from rest to rest the causal filter and the FFT's periodic record see one signal, as on the linear path
+    dev = {"rectifier": replace(RP, load=RectifierBattery(12.0, 0.7, RP.load_resistance)),
+           "motion_rectifier": replace(RP, motion_rectifier=MotionRectifier()),
+           "controlled": replace(BS, load=ControlledLoad("hybrid", 0.0, 50.0))}[load]
+    r = simulate(TWIZY_45, dev, load_cycle("wltc_class3b").slice(0.0, 200.0), seed=5)
+    got = r.ride_metrics()
+    aw = weighted_acceleration(r["bounce_acceleration"], r.sample_rate)
+    assert got["cog_aw"] == pytest.approx(np.sqrt(np.mean(aw**2)), rel=1e-3)
+    assert got["cog_vdv"] == pytest.approx((np.sum(aw**4) / r.sample_rate) ** 0.25, rel=1e-3)
 
 
 def test_propagate_and_model_refuse_bad_input():
