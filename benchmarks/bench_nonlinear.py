@@ -174,6 +174,17 @@ def main(argv=None) -> int:
         t_lti, c_lti, r_lti = timed(lambda: simulate(TWIZY_45, design, cyc), args.runs)
         model, u, dt = r.model, r.inputs, 1.0 / r.sample_rate
         t_k, c_k, _ = timed(lambda: nonlinear.propagate(model, u, dt), args.runs)
+
+        def summaries():  # every summary of the run, from a result that has computed none
+            r._cache.clear()
+            return r.mean_powers(), r.ride_metrics(), r.energy_audit()
+
+        def definitions():  # the power terms as time series (numpy, the definitions the pass sums)
+            r._cache.clear()
+            return r.power_series()
+
+        t_s, c_s, _ = timed(summaries, args.runs)
+        t_d, c_d, _ = timed(definitions, args.runs)
         n = int(round(args.slice * fs)) + 1
         k0 = int(round(args.start * fs))
         t0 = time.perf_counter()
@@ -196,6 +207,9 @@ def main(argv=None) -> int:
             "ratio rectifiers / LTI": t_nl / t_lti,
             "integrator alone (s)": t_k,
             "integrator alone, CPU (s)": c_k,
+            "summaries (mean powers, ride, audit), CPU (s)": c_s,
+            "ratio summaries / integrator (CPU)": c_s / c_k,
+            "power series alone (numpy), CPU (s)": c_d,
             "solve_ivp, scaled (s)": t_ivp,
             "ratio solve_ivp / simulate": t_ivp / t_nl,
             f"max deviation, mechanical states, {args.slice:g} s from {args.start:g} s": dev_x,

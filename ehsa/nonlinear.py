@@ -456,7 +456,7 @@ def summary_pass(model: "NonlinearModel", z, u, modes, moving, sample_rate: floa
     terms summed over all samples and over the moving ones, ``first``,
     ``last`` their values at the ends; ``tire_sq``, ``travel_sq``,
     ``travel_peak`` (nc,); ``channels`` (1 + seats, 4) the sums of a², a_w²,
-    a_w⁴ and the largest |a| of the CoG's and each seat's vertical
+    a_w⁴ and the largest ``|a|`` of the CoG's and each seat's vertical
     acceleration; ``road_work`` (nc,), ``accel_power`` and its
     ``accel_power_first``, ``accel_power_last``; ``n``, ``n_moving``,
     ``seats``.
