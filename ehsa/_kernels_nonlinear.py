@@ -24,7 +24,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ._kernels_simulation import LANES as _LANES, block_outputs, weighted_block
+from ._kernels_simulation import LANES as _LANES
+from ._kernels_simulation import block_outputs as _block_outputs, weighted_block as _weighted_block
 
 # Element kinds (ehsa.nonlinear builds the tables).
 RECT = 0  # rectifier + battery, generator with inductance: g in V0 Sgn(i), y = (i,)
@@ -41,7 +42,11 @@ BLOCK = 256
 MAX_ITER = 60
 
 
-@numba.njit(cache=True, nogil=True)
+# The kernels' callees are inlined in Numba's IR (``inline="always"``), so that the machine code of the
+# kernels, and their bits, do not depend on what a process compiled before: a callee compiled on its own
+# first (called from Python, as the tests do) is otherwise linked as it was optimized alone, and LLVM's
+# contraction of a * b + c into one fused multiply-add (fastmath "contract") comes out differently.
+@numba.njit(cache=True, nogil=True, inline="always")
 def controlled_resistance(code, gain, weight, r_min, r_max, r_i, kk, vs, vw):
     """The resistance a ControlledLoad's controller sets (ehsa.loads.ControlledLoad.resistance)."""
     vb = vs + vw
@@ -58,7 +63,7 @@ def controlled_resistance(code, gain, weight, r_min, r_max, r_i, kk, vs, vw):
     return min(max(r, r_min), r_max)
 
 
-@numba.njit(cache=True, nogil=True, boundscheck=False)
+@numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _invert(K, Kinv, na):
     """``Kinv[:na, :na] = inverse of K[:na, :na]`` (Gauss-Jordan, partial pivoting; K is overwritten)."""
     for a in range(na):
@@ -484,6 +489,13 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
 
 
 # -- the summaries of a run in one compiled pass ----------------------------------------------------------------
+
+# The linear pass's block outputs and W_k filter, the same Python functions compiled inline into the summary
+# pass (see controlled_resistance: its bits must not depend on what was compiled before).
+block_outputs = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
+                           inline="always")(_block_outputs.py_func)
+weighted_block = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
+                            inline="always")(_weighted_block.py_func)
 
 #: Quantities per corner the summary pass reads (rows ``q * nc + j`` of its output rows), in this order.
 SUMMARY_OUTPUTS = ("current", "strut_velocity", "strut_acceleration", "drive_velocity", "drive_acceleration",

@@ -381,6 +381,50 @@ def test_weighted_metrics_of_a_nonlinear_run_from_rest_agree_with_the_fft_defini
     assert got["cog_vdv"] == pytest.approx((np.sum(aw**4) / r.sample_rate) ** 0.25, rel=1e-3)
 
 
+_HISTORY_RUN = """
+import hashlib, sys
+import numpy as np
+from dataclasses import replace
+from ehsa import _kernels_nonlinear as kern, _kernels_simulation as ks
+from ehsa.cycles import load_cycle
+from ehsa.harvesters import PAPER_DESIGNS
+from ehsa.loads import ControlledLoad
+from ehsa.metrics import discrete_weighting
+from ehsa.simulation import simulate
+from ehsa.vehicle import TWIZY_45
+if sys.argv[1] == "callees-first":  # the kernels' callees compiled on their own first, as tests calling them do
+    kern.controlled_resistance(2, 1500.0, 0.5, 0.0, 1000.0, 1.0, 2.0, 0.1, 0.3)
+    dw, B = discrete_weighting(500.0), ks.LANES
+    nw = dw.output.size
+    z = np.zeros(B)
+    ks.weighted_block(z + 1.0, z, z, B, 0, 0.002, dw.lam_real, dw.sigma, dw.omega, dw.forcing, dw.output, dw.rest,
+                      np.zeros(nw), np.zeros(3), np.zeros((4, B)), np.zeros((nw, B)), np.zeros(B))
+dev = replace(PAPER_DESIGNS["cable_drive"], load=ControlledLoad("hybrid", 0.0, 1000.0, gain=1500.0))
+r = simulate(TWIZY_45.quarter("FL"), dev, load_cycle("wltc_class3b").slice(580.0, 620.0), seed=0)
+h = hashlib.sha256(r.states.tobytes())
+for table in (r.mean_powers(), r.ride_metrics(), r.energy_audit()):
+    h.update(table.to_numpy().tobytes())
+print(h.hexdigest())
+"""
+
+
+def test_nonlinear_bits_do_not_depend_on_what_a_process_compiled_before(tmp_path):
+    # a hybrid controlled load (the case study's variants table differed by one ulp between two checkouts): two
+    # processes, each compiling every kernel into its own empty numba cache, one after compiling the kernels'
+    # callees on their own
+    import os
+    import subprocess
+    import sys
+
+    digests = []
+    for k, order in enumerate(("plain", "callees-first")):
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / f"cache{k}"))
+        out = subprocess.run([sys.executable, "-c", _HISTORY_RUN, order], capture_output=True, text=True,
+                             check=True, timeout=600, env=env)
+        digests.append(out.stdout.strip().splitlines()[-1])
+    assert digests[0] == digests[1]
+
+
 def test_propagate_and_model_refuse_bad_input():
     m = nonlinear.assemble_nonlinear(QUARTER, replace(BS, load=RectifierBattery(12.0)))
     with pytest.raises(ValueError, match=r"u must have shape \(N, 1\)"):
