@@ -93,7 +93,28 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   at 86 km/h (from 1200 s) — comparable to what the input's sampling costs
   the LTI path at 500 Hz (``DEFAULT_SAMPLE_RATE``);
 * the energy audit (road input = harvested + every loss + change of stored
-  energy) closes to 0.1 % with every element on, at 500 Hz.
+  energy, :meth:`NonlinearResults.energy_audit`) checks that the power
+  terms, integrated over the samples, account for the trajectory the
+  integrator produced. On the test records with every element on it
+  closes to 0.1 % at 500 Hz (``tests/test_nonlinear.py``), and so do 27
+  of the case study's 44 full-cycle nonlinear runs (median 0.06 %); it
+  does not where bridges work near their threshold and conduct in pulses
+  of one or two steps (the ball screw on a 48 V bus, class A road: 1.7 %
+  at 500 Hz) nor with the skyhook loads (0.8–0.9 %), whose resistance
+  jumps. For the bridges the residual is mostly the integrator's own
+  error, not the audit's quadrature: on a 4 s slice of that run (286
+  switching steps), the
+  exact integrals of the power terms over each step of the scheme's own
+  trajectory (the reference system driven by the inputs and channels as
+  the step holds them) leave 0.44 % of the slice's input where the
+  trapezoid leaves 0.8 %; the balance closes to rounding only if the
+  bridge's power is taken as the channel's :math:`g\,i` instead of
+  :math:`V_0 |i|`, which differ in a step where a bridge switches (the
+  channel held linear across the switch). It falls about tenfold with each
+  doubling of the rate (0.20 % at 1000 Hz, 0.017 % at 2000 Hz), and the
+  harvest with it (the run's mean harvest 1.8 % below its 2000 Hz value at
+  500 Hz, 0.2 % at 1000 Hz). Locating the switches within a step would
+  remove it; not done yet.
 
 References
 ----------
