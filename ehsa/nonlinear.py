@@ -1122,7 +1122,8 @@ class NonlinearResults:
         -----
         The terms of :meth:`power_series`, averaged without forming them: one
         compiled pass over the states (:func:`summary_pass`), shared with
-        :meth:`ride_metrics` and :meth:`energy_audit`.
+        :meth:`ehsa.simulation.NonlinearSimulationResult.ride_metrics` and
+        :meth:`energy_audit`.
         """
         s = self._summary()
         n = s["n_moving"] if moving_only else s["n"]
