@@ -108,7 +108,7 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   trajectory (the reference system driven by the inputs and channels as
   the step holds them) leave 0.44 % of the slice's input where the
   trapezoid leaves 0.8 %; the balance closes to rounding only if the
-  bridge's power is taken as the channel's :math:`g\,i` instead of
+  bridge's power is taken as the channel's :math:`g\\,i` instead of
   :math:`V_0 |i|`, which differ in a step where a bridge switches (the
   channel held linear across the switch). It falls about tenfold with each
   doubling of the rate (0.20 % at 1000 Hz, 0.017 % at 2000 Hz), and the
