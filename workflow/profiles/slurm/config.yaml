@@ -70,8 +70,9 @@ set-resources:
 #              per cycle, road class and wheel input), and the example's
 #              body motion per design;
 #   notebooks: the book's notebooks, 4 per job (the book is one job of its own);
-#   beyond:    the chapters beyond the paper (the families' tables, the real
-#              loads' runs per technology), up to 10 per job.
+#   families:  the families chapter's tables (they follow the simulations);
+#   loads:     the real loads' runs, 3 per job (they need only the sizing, so
+#              they run beside the simulations).
 # The sweep's batches stay one job each: they are the work worth spreading
 # over nodes. --groups/--group-components on the command line replace these.
 cores: 1
@@ -94,13 +95,14 @@ groups:
   timeseries: simulate
   aggregate: simulate
   notebook: notebooks
-  families_properties: beyond
-  families_aggregate: beyond
-  families_tradeoff: beyond
-  loads_survival: beyond
-  loads_variants: beyond
+  families_properties: families
+  families_aggregate: families
+  families_tradeoff: families
+  loads_survival: loads
+  loads_variants: loads
 group-components:
   inputs: 4
   simulate: 1
   notebooks: 4
-  beyond: 10
+  families: 10
+  loads: 3
