@@ -205,6 +205,30 @@ def test_energy_audit_closes_with_every_element_on(road_class, wltc_slice):
         assert (lt["lift_off_s"] > 0).all() and lt["bump_stop_s"].sum() > 0
 
 
+@pytest.fixture(scope="module")
+def near_threshold_runs():
+    """Bridges near their threshold (48 V bus, class A road, 86 km/h), conducting in pulses of one or two steps."""
+    cyc = load_cycle("wltc_class3b").slice(1180.0, 1240.0)
+    dev = replace(BS, load=RectifierBattery(48.0, 0.7, BS.load_resistance))
+    return {fs: simulate(TWIZY_45, dev, cyc, road_class="A", seed=0, sample_rate=fs) for fs in (500.0, 1000.0, 2000.0)}
+
+
+def test_near_threshold_the_audit_residual_is_the_integrators_convergent_error(near_threshold_runs):
+    # the residual is the scheme's error in the steps where a bridge switches (ehsa.nonlinear's docstring): it
+    # falls with the step much faster than a quadrature's error would, and the harvest converges with it
+    res = {fs: abs(r.energy_audit()["relative_residual"]) for fs, r in near_threshold_runs.items()}
+    assert res[1000.0] < res[500.0] / 5 and res[2000.0] < res[1000.0] / 5 and res[2000.0] < 1e-3
+    h = {fs: r.mean_powers()["harvested"].sum() for fs, r in near_threshold_runs.items()}
+    assert abs(h[1000.0] / h[2000.0] - 1) < abs(h[500.0] / h[2000.0] - 1) / 4
+    assert 0.05 < near_threshold_runs[500.0].conduction_fraction().mean() < 0.2  # a pulsed bridge indeed
+
+
+@pytest.mark.xfail(strict=True, reason="issue 15: near its threshold a bridge's switching steps cost the 500 Hz "
+                                        "integrator ~1 % of the energy; switches are not located within a step")
+def test_near_threshold_the_audit_closes_to_a_tenth_of_a_percent_at_500_hz(near_threshold_runs):
+    assert abs(near_threshold_runs[500.0].energy_audit()["relative_residual"]) < 1e-3
+
+
 @pytest.mark.parametrize("technology", list(DESIGNS))
 def test_a_battery_on_every_family(technology, wltc_slice):
     dev = DESIGNS[technology]
