@@ -137,9 +137,135 @@ def _solve_dense(K, r, na):
     return True
 
 
+@numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
+def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef,
+                 p):
+    """The power terms of :data:`SUMMARY_TERMS` at one point (``p[t * nc + j]``), as :func:`summary_pass` forms them.
+
+    ``zb`` receives the augmented state ``[x, g, aux]`` (a controlled load's
+    resistance ``dR + R_ref``), ``yp`` the rows of :data:`SUMMARY_OUTPUTS`.
+    """
+    for i in range(n):
+        zb[i] = x[i]
+    for c in range(ng):
+        zb[n + c] = g[c]
+    for e in range(el_aux.shape[0]):
+        if el_aux[e] >= 0:
+            zb[el_aux[e]] = dR[e] + el_par[e, 2]
+    for q in range(pz_ptr.shape[0] - 1):
+        acc = 0.0
+        for t in range(pz_ptr[q], pz_ptr[q + 1]):
+            acc += pz_val[t] * zb[pz_idx[t]]
+        for t in range(pu_ptr[q], pu_ptr[q + 1]):
+            acc += pu_val[t] * uu[pu_idx[t]]
+        yp[q] = acc
+    nc = pcoef.shape[0]
+    for j in range(nc):
+        i = yp[j]
+        v = yp[nc + j]
+        vd = yp[3 * nc + j]
+        i2 = i * i
+        ai = abs(i)
+        ri, hr, vb, hc, dv = pcoef[j, 0], pcoef[j, 1], pcoef[j, 2], pcoef[j, 3], pcoef[j, 4]
+        ca, cd, ci, drag, cs, cv = pcoef[j, 5], pcoef[j, 6], pcoef[j, 7], pcoef[j, 8], pcoef[j, 9], pcoef[j, 10]
+        kst, cb, cr, has_stop = pcoef[j, 11], pcoef[j, 12], pcoef[j, 13], pcoef[j, 14]
+        p[j] = hr * i2 + vb * ai + hc * yp[10 * nc + j] * i2
+        p[nc + j] = vb * ai
+        p[2 * nc + j] = ri * i2
+        p[3 * nc + j] = dv * ai
+        p[4 * nc + j] = ca * yp[2 * nc + j] * v + cd * yp[4 * nc + j] * vd + ci * i * vd
+        dm = v - vd
+        dp = vd + v
+        p[5 * nc + j] = cs * (dm * dm)
+        p[6 * nc + j] = cv * (v * v)
+        p[7 * nc + j] = drag * (dm * dm + dp * dp)
+        if has_stop != 0.0:
+            s = yp[6 * nc + j]
+            db = max(-s - cb, 0.0)
+            dr = max(s - cr, 0.0)
+            p[8 * nc + j] = (yp[9 * nc + j] - kst * (dr - db)) * v
+        else:
+            p[8 * nc + j] = 0.0
+        p[9 * nc + j] = yp[5 * nc + j] * v
+
+
+# Not inlined (Numba's inliner refuses this many arguments); it is only ever compiled as integrate's callee.
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _simpson(k, x_st, g_st, dR_st, md_st, x, g, dR, mode, gs, u, th, PhiT, G0T, G1T, W0T, WendT, foh, rect_bit, el_aux,
+             el_par, el_ch, el_y, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, smask, n, ng, m, um, xm, gm, zb,
+             pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef, p0, pm, p1, dt, weight, corr_all, corr_mov):
+    """Simpson's rule instead of the trapezoid for the power terms over a step in which a bridge conducts.
+
+    Only a bridge with a threshold (``V_0 > 0``): near it the current flows
+    in pulses a step or two long, which the samples' trapezoid cuts short;
+    without one the bridge is its series resistor, integrated as the LTI
+    path integrates a resistor.
+
+    The step is the exact linear step of its modes (a conducting bridge's
+    channel is constant), so its midpoint state comes from the half-step
+    tables ``th`` with the channels as the step holds them; the difference
+    from the samples' trapezoid, ``(2 dt / 3) (p_mid - (p_0 + p_1) / 2)``,
+    is added to ``corr_all`` (and weighted by the step's ``weight`` to
+    ``corr_mov``).
+    """
+    need = False
+    for e in range(rect_bit.shape[0]):
+        if rect_bit[e] != 0 and (md_st[e] != 0 or mode[e] != 0) and el_par[e, 0] > 0.0:
+            need = True
+    if not need:
+        return
+    for c in range(m):
+        um[c] = 0.5 * (u[k, c] + u[k + 1, c])
+    for c in range(ng):
+        gm[c] = 0.5 * (gs[c] + g[c]) if foh[c] else g[c]
+    P = PhiT[th]
+    G0 = G0T[th]
+    G1 = G1T[th]
+    W0 = W0T[th]
+    We = WendT[th]
+    for i in range(n):
+        xm[i] = 0.0
+    for c in range(m):
+        a = u[k, c]
+        b = um[c]
+        for i in range(n):
+            xm[i] += G0[c, i] * a + G1[c, i] * b
+    for s in range(n):
+        xs = x_st[s]
+        for i in range(n):
+            xm[i] += P[s, i] * xs
+    for c in range(ng):
+        a = gs[c]
+        b = gm[c]
+        if a != 0.0 or b != 0.0:
+            for i in range(n):
+                xm[i] += W0[c, i] * a + We[c, i] * b
+    for e in range(rect_bit.shape[0]):  # a bridge blocked throughout reads its open-circuit voltage
+        if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
+            q = el_y[e, 1]
+            acc = 0.0
+            for t in range(sx_ptr[q], sx_ptr[q + 1]):
+                acc += sx_val[t] * xm[sx_idx[t]]
+            for t in range(su_ptr[q], su_ptr[q + 1]):
+                acc += su_val[t] * um[su_idx[t]]
+            gm[el_ch[e, 0]] = acc
+    _power_terms(x_st, g_st, dR_st, el_aux, el_par, u[k], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val,
+                 yp, pcoef, p0)
+    _power_terms(xm, gm, dR, el_aux, el_par, um, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef,
+                 pm)
+    _power_terms(x, g, dR, el_aux, el_par, u[k + 1], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp,
+                 pcoef, p1)
+    wk = 0.5 * (weight[k] + weight[k + 1])
+    for r in range(p0.shape[0]):
+        cr = (2.0 * dt / 3.0) * (pm[r] - 0.5 * (p0[r] + p1[r]))
+        corr_all[r] += cr
+        corr_mov[r] += wk * cr
+
+
 @numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
-              g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats):
+              g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
+              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
     ``PhiT`` is the step matrix transposed and ``W0T``, ``WendT`` the channel
@@ -152,13 +278,35 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     stopped from one sample of it). ``out`` (N, n + ng + naux) receives the
     states, the channels' end values
     and each controlled load's resistance at that sample;
-    ``modes`` (N, ne) int8 the elements' modes; ``stats`` (3,) int64: steps
+    ``modes`` (N, ne) int8 the elements' modes; ``stats`` (4,) int64: steps
     whose active set did not converge, total active-set iterations, steps
-    where a mode changed.
+    where a mode changed, steps redone in sub-steps.
+
+    A step in which an element switches (a mode at its end differs from the
+    one at its start; for a bridge, one with a threshold) is redone from its start as ``nsub``
+    sub-steps of ``dt / nsub`` (tables ``*s``: the same discretization at
+    the sub-step), the inputs linear between the samples, each sub-step with
+    its own active-set solve; the sample at the step's end is the
+    sub-stepped result. With ``nsub == 1`` no step is redone. Over each
+    redone step the power terms of :data:`SUMMARY_TERMS` (output rows CSR
+    ``pz_*`` over the augmented state and ``pu_*`` over the inputs, the
+    rows of :data:`SUMMARY_OUTPUTS` of :func:`summary_pass`, constants
+    ``pcoef``) are integrated by the trapezoid on the sub-steps; returned:
+    ``steps`` (nsw,) the redone steps ``k`` (from sample k to k + 1) and
+    ``corr`` (nsw, nt * nc) each one's sub-step integral minus the
+    trapezoid of its two samples, J (row ``t * nc + j``): what the samples'
+    quadrature misses in that step.
     """
     N, m = u.shape
-    n = PhiT.shape[0]
-    ng = W0T.shape[0]
+    n = PhiT.shape[1]
+    ng = W0T.shape[1]
+    T = PhiT.shape[0] // 3  # tables by the mask of blocked bridges: step (0..T-1), sub-step (T..), half step (2T..)
+    P_ = PhiT[0]
+    W0_ = W0T[0]
+    We_ = WendT[0]
+    Gy_ = Gy[0]
+    tix = 0
+    kinv_tix = -1
     ny = sx_ptr.shape[0] - 1
     ne = el_kind.shape[0]
     x = x0.copy()
@@ -187,6 +335,33 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     for e in range(ne):
         mode[e] = mode0[e]
     dR = np.zeros(ne)  # controlled loads: R_e - R_ref over the coming step
+    # sub-stepping: the step's start, the sub-steps' inputs, the power terms at the sub-step points
+    x_st = np.empty(n)
+    g_st = np.empty(ng)
+    md_st = np.zeros(ne, dtype=np.int64)
+    dR_st = np.zeros(ne)
+    fo = np.empty(n)
+    ua = np.empty(m)
+    ub = np.empty(m)
+    nz = out.shape[1]
+    zb = np.zeros(nz)
+    nc = pcoef.shape[0]
+    nt = 10
+    npr = pz_ptr.shape[0] - 1
+    yp = np.zeros(npr)
+    p_st = np.zeros(nt * nc)
+    p_a = np.zeros(nt * nc)
+    p_b = np.zeros(nt * nc)
+    fine_int = np.zeros(nt * nc)
+    corr_all = np.zeros(nt * nc)
+    corr_mov = np.zeros(nt * nc)
+    xm = np.empty(n)
+    gm = np.empty(ng)
+    has_rect = False
+    for e in range(ne):
+        if rect_bit[e] != 0:
+            has_rect = True
+    h_s = dt / nsub
     # measurements at the first sample
     for q in range(ny):
         acc = 0.0
@@ -210,274 +385,379 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
         k1 = min(N - 1, k0 + BLOCK)
         nb = k1 - k0
         # input forcing of the block's steps: Gamma0 u[k] + Gamma1 u[k+1]
-        np.dot(u[k0:k1], G0T, F[:nb])
-        F[:nb] += np.dot(u[k0 + 1 : k1 + 1], G1T)
+        np.dot(u[k0:k1], G0T[0], F[:nb])
+        F[:nb] += np.dot(u[k0 + 1 : k1 + 1], G1T[0])
         for kk in range(nb):
             k = k0 + kk
-            # -- start values: a first-order-held channel starts from its value at the sample
-            for c in range(ng):
-                gs[c] = g[c] if foh[c] else 0.0
-            # -- prediction: the linear step plus the start values
             for i in range(n):
-                xh[i] = F[kk, i]
-            for s in range(n):
-                xs = x[s]
-                for i in range(n):
-                    xh[i] += PhiT[s, i] * xs
+                x_st[i] = x[i]
             for c in range(ng):
-                gc = gs[c]
-                if gc != 0.0:
-                    for i in range(n):
-                        xh[i] += W0T[c, i] * gc
-            for q in range(ny):
-                acc = 0.0
-                for t in range(sx_ptr[q], sx_ptr[q + 1]):
-                    acc += sx_val[t] * xh[sx_idx[t]]
-                for t in range(su_ptr[q], su_ptr[q + 1]):
-                    acc += su_val[t] * u[k + 1, su_idx[t]]
-                yh[q] = acc
-            # -- the end values: active-set iteration over the elements' modes
-            converged = False
-            changed_any = False
-            if has_ctrl:  # the controllers' first iterate: the measurements with the last end values
-                for q in range(ny):
-                    y[q] = yh[q]
-                for c in range(ng):
-                    gc = g[c]
-                    if gc != 0.0:
-                        for q in range(ny):
-                            y[q] += Gy[q, c] * gc
-            for it in range(MAX_ITER):
-                stats[1] += 1
-                na = 0
-                for e in range(ne):
-                    kind = el_kind[e]
-                    md = mode[e]
-                    c0 = el_ch[e, 0]
-                    c1 = el_ch[e, 1]
-                    if kind == RECT:
-                        if md == 0:  # blocked: i = 0, g a multiplier
-                            known[c0] = False
-                            eq_ch[na] = c0
-                            eq_y[na, 0] = el_y[e, 0]
-                            eq_a[na, 0] = 1.0
-                            eq_y[na, 1] = -1
-                            eq_b[na] = 0.0
-                            eq_r[na] = 0.0
-                            na += 1
-                        else:
-                            known[c0] = True
-                            g[c0] = md * el_par[e, 0]
-                    elif kind == RECT0:
-                        if md == 0:  # g = e
-                            known[c0] = False
-                            eq_ch[na] = c0
-                            eq_y[na, 0] = el_y[e, 0]
-                            eq_a[na, 0] = -1.0
-                            eq_y[na, 1] = -1
-                            eq_b[na] = 1.0
-                            eq_r[na] = 0.0
-                            na += 1
-                        else:
-                            known[c0] = True
-                            g[c0] = md * el_par[e, 0]
-                    elif kind == CTRL or kind == CTRL0:
-                        # the controller's resistance at the step's end, from this iterate's measurements
-                        r_e = controlled_resistance(int(el_par[e, 7]), el_par[e, 5], el_par[e, 6], el_par[e, 0], el_par[e, 1], el_par[e, 3], el_par[e, 4],
-                                                    y[el_y[e, 1]], y[el_y[e, 2]])
-                        dR[e] = r_e - el_par[e, 2]
-                        known[c0] = False
-                        eq_ch[na] = c0
-                        eq_y[na, 0] = el_y[e, 0]
-                        eq_a[na, 0] = -dR[e] if kind == CTRL else -dR[e] / (el_par[e, 3] + el_par[e, 2] + dR[e])
-                        eq_y[na, 1] = -1
-                        eq_b[na] = 1.0
-                        eq_r[na] = 0.0
-                        na += 1
-                    elif kind == CLUTCH:
-                        known[c0] = True
-                        known[c1] = True
-                        g[c0] = 0.0
-                        g[c1] = 0.0
-                        if md != 0:  # engaged: w = +v (extension clutch) or w = -v (compression)
-                            ce = c0 if md == 1 else c1
-                            known[ce] = False
-                            eq_ch[na] = ce
-                            eq_y[na, 0] = el_y[e, 1]
-                            eq_a[na, 0] = 1.0
-                            eq_y[na, 1] = el_y[e, 0]
-                            eq_a[na, 1] = -1.0 if md == 1 else 1.0
-                            eq_b[na] = 0.0
-                            eq_r[na] = 0.0
-                            na += 1
-                    elif kind == TYRE:
-                        if md == 0:
-                            known[c0] = True
-                            g[c0] = 0.0
-                        else:  # airborne: g = -k_t (delta + delta_s)
-                            known[c0] = False
-                            eq_ch[na] = c0
-                            eq_y[na, 0] = el_y[e, 0]
-                            eq_a[na, 0] = el_par[e, 0]
-                            eq_y[na, 1] = -1
-                            eq_b[na] = 1.0
-                            eq_r[na] = -el_par[e, 0] * el_par[e, 1]
-                            na += 1
-                    else:  # STOP
-                        if md == 0:
-                            known[c0] = True
-                            g[c0] = 0.0
-                        else:  # g = k s + c ds/dt + k c_b (bump, md=-1) or - k c_r (rebound, md=1)
-                            known[c0] = False
-                            eq_ch[na] = c0
-                            eq_y[na, 0] = el_y[e, 0]
-                            eq_a[na, 0] = -el_par[e, 0]
-                            eq_y[na, 1] = el_y[e, 1]
-                            eq_a[na, 1] = -el_par[e, 1]
-                            eq_b[na] = 1.0
-                            eq_r[na] = el_par[e, 0] * el_par[e, 2] if md == -1 else -el_par[e, 0] * el_par[e, 3]
-                            na += 1
-                # measurements with the known channels
-                for q in range(ny):
-                    y[q] = yh[q]
-                for c in range(ng):
-                    if known[c]:
-                        gc = g[c]
-                        if gc != 0.0:
-                            for q in range(ny):
-                                y[q] += Gy[q, c] * gc
-                if na > 0:
-                    for a in range(na):
-                        r = eq_r[a]
-                        for t in range(2):
-                            q = eq_y[a, t]
-                            if q >= 0:
-                                r -= eq_a[a, t] * y[q]
-                        rhs[a] = r
-                    # the equations' matrix depends on the modes only (and on the controlled loads'
-                    # resistances): keep its inverse while they stay
-                    valid = kinv_ok and not has_ctrl
-                    if valid:
+                g_st[c] = g[c]
+            for e in range(ne):
+                md_st[e] = mode[e]
+                dR_st[e] = dR[e]
+            fine = False
+            while True:
+                nstep = nsub if fine else 1
+                if fine:  # the power terms at the step's start (its sample)
+                    _power_terms(x, g, dR, el_aux, el_par, u[k], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx,
+                                 pu_val, yp, pcoef, p_st)
+                    for rr in range(nt * nc):
+                        p_a[rr] = p_st[rr]
+                        fine_int[rr] = 0.0
+                for jsub in range(nstep):
+                    if fine:  # the sub-step's inputs, linear between the samples, and its forcing
+                        a0 = jsub / nstep
+                        a1 = (jsub + 1) / nstep
+                        for c in range(m):
+                            du = u[k + 1, c] - u[k, c]
+                            ua[c] = u[k, c] + a0 * du
+                            ub[c] = u[k + 1, c] if jsub == nstep - 1 else u[k, c] + a1 * du
+                    else:
+                        for c in range(m):
+                            ua[c] = u[k, c]
+                            ub[c] = u[k + 1, c]
+                    # -- start values: a first-order-held channel starts from its value at the sample
+                    for c in range(ng):
+                        gs[c] = g[c] if foh[c] else 0.0
+                    # -- the bridges blocked at the (sub-)step's start: while they stay blocked, the step is the
+                    # reference's with their current held at zero (tables by the mask of such bridges)
+                    smask = 0
+                    for e in range(ne):
+                        if rect_bit[e] != 0 and mode[e] == 0:
+                            smask += rect_bit[e]
+                    pmask = -1
+                    converged = False
+                    changed_any = False
+                    for it in range(MAX_ITER):
+                        stats[1] += 1
+                        cmask = 0
                         for e in range(ne):
-                            if kinv_mode[e] != mode[e]:
-                                valid = False
-                                break
-                    if not valid:
-                        for a in range(na):
-                            for b in range(na):
-                                v = eq_b[a] if a == b else 0.0
-                                cb = eq_ch[b]
+                            if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
+                                cmask += rect_bit[e]
+                        if cmask != pmask:  # -- prediction: the linear step plus the start values
+                            pmask = cmask
+                            tix = cmask + (T if fine else 0)
+                            P_ = PhiT[tix]
+                            W0_ = W0T[tix]
+                            We_ = WendT[tix]
+                            Gy_ = Gy[tix]
+                            if tix == 0:
+                                for i in range(n):
+                                    xh[i] = F[kk, i]
+                            else:
+                                G0_ = G0T[tix]
+                                G1_ = G1T[tix]
+                                for i in range(n):
+                                    xh[i] = 0.0
+                                for c in range(m):
+                                    uac = ua[c]
+                                    ubc = ub[c]
+                                    for i in range(n):
+                                        xh[i] += G0_[c, i] * uac + G1_[c, i] * ubc
+                            for s in range(n):
+                                xs = x[s]
+                                for i in range(n):
+                                    xh[i] += P_[s, i] * xs
+                            for c in range(ng):
+                                gc = gs[c]
+                                if gc != 0.0:
+                                    for i in range(n):
+                                        xh[i] += W0_[c, i] * gc
+                            for q in range(ny):
+                                acc = 0.0
+                                for t in range(sx_ptr[q], sx_ptr[q + 1]):
+                                    acc += sx_val[t] * xh[sx_idx[t]]
+                                for t in range(su_ptr[q], su_ptr[q + 1]):
+                                    acc += su_val[t] * ub[su_idx[t]]
+                                yh[q] = acc
+                            if has_ctrl and it == 0:  # the controllers' first iterate: with the last end values
+                                for q in range(ny):
+                                    y[q] = yh[q]
+                                for c in range(ng):
+                                    gc = g[c]
+                                    if gc != 0.0:
+                                        for q in range(ny):
+                                            y[q] += Gy_[q, c] * gc
+                        na = 0
+                        for e in range(ne):
+                            kind = el_kind[e]
+                            md = mode[e]
+                            c0 = el_ch[e, 0]
+                            c1 = el_ch[e, 1]
+                            if kind == RECT:
+                                if md == 0 and (smask & rect_bit[e]) != 0:  # blocked throughout: no channel
+                                    known[c0] = True
+                                    g[c0] = 0.0
+                                elif md == 0:  # blocked at the end: i = 0 there, g a multiplier
+                                    known[c0] = False
+                                    eq_ch[na] = c0
+                                    eq_y[na, 0] = el_y[e, 0]
+                                    eq_a[na, 0] = 1.0
+                                    eq_y[na, 1] = -1
+                                    eq_b[na] = 0.0
+                                    eq_r[na] = 0.0
+                                    na += 1
+                                else:
+                                    known[c0] = True
+                                    g[c0] = md * el_par[e, 0]
+                            elif kind == RECT0:
+                                if md == 0 and (smask & rect_bit[e]) != 0:  # blocked throughout: no channel
+                                    known[c0] = True
+                                    g[c0] = 0.0
+                                elif md == 0:  # g = e
+                                    known[c0] = False
+                                    eq_ch[na] = c0
+                                    eq_y[na, 0] = el_y[e, 0]
+                                    eq_a[na, 0] = -1.0
+                                    eq_y[na, 1] = -1
+                                    eq_b[na] = 1.0
+                                    eq_r[na] = 0.0
+                                    na += 1
+                                else:
+                                    known[c0] = True
+                                    g[c0] = md * el_par[e, 0]
+                            elif kind == CTRL or kind == CTRL0:
+                                # the controller's resistance at the step's end, from this iterate's measurements
+                                r_e = controlled_resistance(int(el_par[e, 7]), el_par[e, 5], el_par[e, 6], el_par[e, 0], el_par[e, 1], el_par[e, 3], el_par[e, 4],
+                                                            y[el_y[e, 1]], y[el_y[e, 2]])
+                                dR[e] = r_e - el_par[e, 2]
+                                known[c0] = False
+                                eq_ch[na] = c0
+                                eq_y[na, 0] = el_y[e, 0]
+                                eq_a[na, 0] = -dR[e] if kind == CTRL else -dR[e] / (el_par[e, 3] + el_par[e, 2] + dR[e])
+                                eq_y[na, 1] = -1
+                                eq_b[na] = 1.0
+                                eq_r[na] = 0.0
+                                na += 1
+                            elif kind == CLUTCH:
+                                known[c0] = True
+                                known[c1] = True
+                                g[c0] = 0.0
+                                g[c1] = 0.0
+                                if md != 0:  # engaged: w = +v (extension clutch) or w = -v (compression)
+                                    ce = c0 if md == 1 else c1
+                                    known[ce] = False
+                                    eq_ch[na] = ce
+                                    eq_y[na, 0] = el_y[e, 1]
+                                    eq_a[na, 0] = 1.0
+                                    eq_y[na, 1] = el_y[e, 0]
+                                    eq_a[na, 1] = -1.0 if md == 1 else 1.0
+                                    eq_b[na] = 0.0
+                                    eq_r[na] = 0.0
+                                    na += 1
+                            elif kind == TYRE:
+                                if md == 0:
+                                    known[c0] = True
+                                    g[c0] = 0.0
+                                else:  # airborne: g = -k_t (delta + delta_s)
+                                    known[c0] = False
+                                    eq_ch[na] = c0
+                                    eq_y[na, 0] = el_y[e, 0]
+                                    eq_a[na, 0] = el_par[e, 0]
+                                    eq_y[na, 1] = -1
+                                    eq_b[na] = 1.0
+                                    eq_r[na] = -el_par[e, 0] * el_par[e, 1]
+                                    na += 1
+                            else:  # STOP
+                                if md == 0:
+                                    known[c0] = True
+                                    g[c0] = 0.0
+                                else:  # g = k s + c ds/dt + k c_b (bump, md=-1) or - k c_r (rebound, md=1)
+                                    known[c0] = False
+                                    eq_ch[na] = c0
+                                    eq_y[na, 0] = el_y[e, 0]
+                                    eq_a[na, 0] = -el_par[e, 0]
+                                    eq_y[na, 1] = el_y[e, 1]
+                                    eq_a[na, 1] = -el_par[e, 1]
+                                    eq_b[na] = 1.0
+                                    eq_r[na] = el_par[e, 0] * el_par[e, 2] if md == -1 else -el_par[e, 0] * el_par[e, 3]
+                                    na += 1
+                        # measurements with the known channels
+                        for q in range(ny):
+                            y[q] = yh[q]
+                        for c in range(ng):
+                            if known[c]:
+                                gc = g[c]
+                                if gc != 0.0:
+                                    for q in range(ny):
+                                        y[q] += Gy_[q, c] * gc
+                        if na > 0:
+                            for a in range(na):
+                                r = eq_r[a]
                                 for t in range(2):
                                     q = eq_y[a, t]
                                     if q >= 0:
-                                        v += eq_a[a, t] * Gy[q, cb]
-                                K[a, b] = v
-                        if not _invert(K, Kinv, na):
-                            break
-                        kinv_ok = True
+                                        r -= eq_a[a, t] * y[q]
+                                rhs[a] = r
+                            # the equations' matrix depends on the modes only (and on the controlled loads'
+                            # resistances): keep its inverse while they stay
+                            valid = kinv_ok and not has_ctrl and kinv_tix == tix
+                            if valid:
+                                for e in range(ne):
+                                    if kinv_mode[e] != mode[e]:
+                                        valid = False
+                                        break
+                            if not valid:
+                                for a in range(na):
+                                    for b in range(na):
+                                        v = eq_b[a] if a == b else 0.0
+                                        cb = eq_ch[b]
+                                        for t in range(2):
+                                            q = eq_y[a, t]
+                                            if q >= 0:
+                                                v += eq_a[a, t] * Gy_[q, cb]
+                                        K[a, b] = v
+                                if not _invert(K, Kinv, na):
+                                    break
+                                kinv_ok = True
+                                kinv_tix = tix
+                                for e in range(ne):
+                                    kinv_mode[e] = mode[e]
+                            for a in range(na):
+                                acc = 0.0
+                                for b in range(na):
+                                    acc += Kinv[a, b] * rhs[b]
+                                c = eq_ch[a]
+                                g[c] = acc
+                                for q in range(ny):
+                                    y[q] += Gy_[q, c] * acc
+                        # consistency of every element's mode
+                        changed = False
+                        changed_mode = False
                         for e in range(ne):
-                            kinv_mode[e] = mode[e]
-                    for a in range(na):
-                        acc = 0.0
-                        for b in range(na):
-                            acc += Kinv[a, b] * rhs[b]
-                        c = eq_ch[a]
-                        g[c] = acc
-                        for q in range(ny):
-                            y[q] += Gy[q, c] * acc
-                # consistency of every element's mode
-                changed = False
-                changed_mode = False
-                for e in range(ne):
-                    kind = el_kind[e]
-                    md = mode[e]
-                    c0 = el_ch[e, 0]
-                    c1 = el_ch[e, 1]
-                    new = md
-                    if kind == RECT:
-                        if md == 0:
-                            if g[c0] > el_par[e, 0] * (1.0 + 1e-10):
-                                new = 1
-                            elif g[c0] < -el_par[e, 0] * (1.0 + 1e-10):
-                                new = -1
-                        elif md * y[el_y[e, 0]] < 0.0:
-                            new = 0
-                    elif kind == RECT0:
-                        ye = y[el_y[e, 0]]
-                        if md == 0:
-                            if ye > el_par[e, 0] * (1.0 + 1e-10):
-                                new = 1
-                            elif ye < -el_par[e, 0] * (1.0 + 1e-10):
-                                new = -1
-                        elif md * ye < el_par[e, 0]:
-                            new = 0
-                    elif kind == CLUTCH:
-                        v = y[el_y[e, 0]]
-                        w = y[el_y[e, 1]]
-                        if md == 0:
-                            ge = w - v
-                            gc = w + v
-                            if ge < 0.0 or gc < 0.0:
-                                new = 1 if ge < gc else -1
-                        elif md == 1:
-                            if g[c0] < 0.0:
-                                new = 0
-                            elif w + v < 0.0:
-                                new = -1
-                        else:
-                            if g[c1] < 0.0:
-                                new = 0
-                            elif w - v < 0.0:
-                                new = 1
-                    elif kind == CTRL or kind == CTRL0:
-                        r_e = controlled_resistance(int(el_par[e, 7]), el_par[e, 5], el_par[e, 6], el_par[e, 0], el_par[e, 1], el_par[e, 3], el_par[e, 4],
-                                                    y[el_y[e, 1]], y[el_y[e, 2]])
-                        if abs(r_e - el_par[e, 2] - dR[e]) > 1e-12 * (el_par[e, 1] + el_par[e, 3]):
-                            changed = True
-                    elif kind == TYRE:
-                        d = y[el_y[e, 0]] + el_par[e, 1]
-                        if md == 0 and d < 0.0:
-                            new = 1
-                        elif md == 1 and d >= 0.0:
-                            new = 0
-                    elif kind == STOP:
-                        s = y[el_y[e, 0]]
-                        sd = y[el_y[e, 1]]
-                        if md == 0:
-                            if s < -el_par[e, 2] and el_par[e, 0] * (s + el_par[e, 2]) + el_par[e, 1] * sd < 0.0:
-                                new = -1
-                            elif s > el_par[e, 3] and el_par[e, 0] * (s - el_par[e, 3]) + el_par[e, 1] * sd > 0.0:
-                                new = 1
-                        elif md == -1:
-                            if not (s < -el_par[e, 2] and g[c0] < 0.0):
-                                new = 0
-                        else:
-                            if not (s > el_par[e, 3] and g[c0] > 0.0):
-                                new = 0
-                    if new != md:
-                        mode[e] = new
-                        changed = True
-                        changed_mode = True
-                if not changed:
-                    converged = True
-                    break
-                if changed_mode:
-                    changed_any = True
-            if not converged:
-                stats[0] += 1
-            if changed_any:
-                stats[2] += 1
-            # -- the state at the step's end
-            for i in range(n):
-                x[i] = xh[i]
-            for c in range(ng):
-                gc = g[c]
-                if gc != 0.0:
+                            kind = el_kind[e]
+                            md = mode[e]
+                            c0 = el_ch[e, 0]
+                            c1 = el_ch[e, 1]
+                            new = md
+                            if kind == RECT:
+                                if md == 0:
+                                    # the voltage that keeps the current at zero: the multiplier, or with the
+                                    # current held at zero the open-circuit voltage e - R i
+                                    gv = y[el_y[e, 1]] if (smask & rect_bit[e]) != 0 else g[c0]
+                                    if gv > el_par[e, 0] * (1.0 + 1e-10):
+                                        new = 1
+                                    elif gv < -el_par[e, 0] * (1.0 + 1e-10):
+                                        new = -1
+                                elif md * y[el_y[e, 0]] < 0.0:
+                                    new = 0
+                            elif kind == RECT0:
+                                ye = y[el_y[e, 0]]
+                                if md == 0:
+                                    if ye > el_par[e, 0] * (1.0 + 1e-10):
+                                        new = 1
+                                    elif ye < -el_par[e, 0] * (1.0 + 1e-10):
+                                        new = -1
+                                elif md * ye < el_par[e, 0]:
+                                    new = 0
+                            elif kind == CLUTCH:
+                                v = y[el_y[e, 0]]
+                                w = y[el_y[e, 1]]
+                                if md == 0:
+                                    ge = w - v
+                                    gc = w + v
+                                    if ge < 0.0 or gc < 0.0:
+                                        new = 1 if ge < gc else -1
+                                elif md == 1:
+                                    if g[c0] < 0.0:
+                                        new = 0
+                                    elif w + v < 0.0:
+                                        new = -1
+                                else:
+                                    if g[c1] < 0.0:
+                                        new = 0
+                                    elif w - v < 0.0:
+                                        new = 1
+                            elif kind == CTRL or kind == CTRL0:
+                                r_e = controlled_resistance(int(el_par[e, 7]), el_par[e, 5], el_par[e, 6], el_par[e, 0], el_par[e, 1], el_par[e, 3], el_par[e, 4],
+                                                            y[el_y[e, 1]], y[el_y[e, 2]])
+                                if abs(r_e - el_par[e, 2] - dR[e]) > 1e-12 * (el_par[e, 1] + el_par[e, 3]):
+                                    changed = True
+                            elif kind == TYRE:
+                                d = y[el_y[e, 0]] + el_par[e, 1]
+                                if md == 0 and d < 0.0:
+                                    new = 1
+                                elif md == 1 and d >= 0.0:
+                                    new = 0
+                            elif kind == STOP:
+                                s = y[el_y[e, 0]]
+                                sd = y[el_y[e, 1]]
+                                if md == 0:
+                                    if s < -el_par[e, 2] and el_par[e, 0] * (s + el_par[e, 2]) + el_par[e, 1] * sd < 0.0:
+                                        new = -1
+                                    elif s > el_par[e, 3] and el_par[e, 0] * (s - el_par[e, 3]) + el_par[e, 1] * sd > 0.0:
+                                        new = 1
+                                elif md == -1:
+                                    if not (s < -el_par[e, 2] and g[c0] < 0.0):
+                                        new = 0
+                                else:
+                                    if not (s > el_par[e, 3] and g[c0] > 0.0):
+                                        new = 0
+                            if new != md:
+                                mode[e] = new
+                                changed = True
+                                changed_mode = True
+                        if not changed:
+                            converged = True
+                            break
+                        if changed_mode:
+                            changed_any = True
+                    if not converged:
+                        stats[0] += 1
+                    if changed_any and not fine:
+                        stats[2] += 1
+                    for e in range(ne):  # a bridge blocked throughout: its channel reads the open-circuit voltage
+                        if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
+                            g[el_ch[e, 0]] = y[el_y[e, 1]]
+                    # -- the state at the step's end
                     for i in range(n):
-                        x[i] += WendT[c, i] * gc
-            for e in range(ne):  # a blocked bridge carries no current: exactly, not to rounding
-                if el_kind[e] == RECT and mode[e] == 0:
-                    x[sx_idx[sx_ptr[el_y[e, 0]]]] = 0.0
+                        x[i] = xh[i]
+                    for c in range(ng):
+                        gc = g[c]
+                        if gc != 0.0:
+                            for i in range(n):
+                                x[i] += We_[c, i] * gc
+                    for e in range(ne):  # a blocked bridge carries no current: exactly, not to rounding
+                        if el_kind[e] == RECT and mode[e] == 0:
+                            x[sx_idx[sx_ptr[el_y[e, 0]]]] = 0.0
+                    if fine:  # the trapezoid of the power terms over the sub-step
+                        _power_terms(x, g, dR, el_aux, el_par, ub, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr,
+                                     pu_idx, pu_val, yp, pcoef, p_b)
+                        for rr in range(nt * nc):
+                            fine_int[rr] += 0.5 * h_s * (p_a[rr] + p_b[rr])
+                            p_a[rr] = p_b[rr]
+                if fine:
+                    wk = 0.5 * (weight[k] + weight[k + 1])
+                    for rr in range(nt * nc):
+                        cr = fine_int[rr] - 0.5 * dt * (p_st[rr] + p_b[rr])
+                        corr_all[rr] += cr
+                        corr_mov[rr] += wk * cr
+                    stats[3] += 1
+                    break
+                # an element switched within the step: redo it in sub-steps from its start
+                switched = False
+                if nsub > 1:
+                    for e in range(ne):
+                        if mode[e] != md_st[e]:
+                            # (a bridge without threshold is its resistor: its switches change nothing)
+                            if not (rect_bit[e] != 0 and el_par[e, 0] == 0.0):
+                                switched = True
+                if not switched:
+                    if has_rect:
+                        _simpson(k, x_st, g_st, dR_st, md_st, x, g, dR, mode, gs, u, tix + 2 * T, PhiT, G0T, G1T, W0T,
+                                 WendT, foh, rect_bit, el_aux, el_par, el_ch, el_y, sx_ptr, sx_idx, sx_val, su_ptr,
+                                 su_idx, su_val, smask, n, ng, m, ua, xm, gm, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx,
+                                 pu_val, yp, pcoef, p_st, p_a, p_b, dt, weight, corr_all, corr_mov)
+                    break
+                for i in range(n):
+                    x[i] = x_st[i]
+                for c in range(ng):
+                    g[c] = g_st[c]
+                for e in range(ne):
+                    mode[e] = md_st[e]
+                    dR[e] = dR_st[e]
+                fine = True
             for s in range(n):
                 out[k + 1, s] = x[s]
             for c in range(ng):
@@ -486,7 +766,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                 modes[k + 1, e] = mode[e]
                 if el_aux[e] >= 0:
                     out[k + 1, el_aux[e]] = dR[e] + el_par[e, 2]
-
+    return corr_all, corr_mov
 
 # -- the summaries of a run in one compiled pass ----------------------------------------------------------------
 

@@ -62,6 +62,30 @@ the stiff circuits (an electrical time constant :math:`L/R` of 0.1–0.3 ms
 against a 2 ms step) and a blocked bridge exact at the samples, with no
 chattering.
 
+Three refinements make the steps around a bridge's threshold as exact as the
+others (``ehsa._kernels_nonlinear.integrate``):
+
+* a bridge blocked at both ends of a step is blocked throughout: the step
+  uses the reference with that bridge's current held at zero
+  (:math:`A + E_c h`, :math:`h x` the voltage that keeps it there, the
+  channel's direction removed; one table per set of such bridges), so the
+  mechanics feel no current inside the step, and the channel reads the
+  open-circuit voltage;
+* a step in which an element switches (a mode at its end differs from the
+  one at its start; a bridge without threshold excepted, it is its resistor)
+  is redone from its start in ``SUBSTEPS`` (8) sub-steps, the inputs linear
+  between the samples, each with its own active-set solve: the switch is
+  located to a sub-step, and the sample at the step's end is the
+  sub-stepped result;
+* over a redone step the power terms are integrated by the trapezoid on
+  the sub-steps, and over a step in which a bridge with a threshold
+  conducts by Simpson's rule (the midpoint state from the half-step tables;
+  near its threshold the current flows in pulses a step or two long,
+  which the samples' trapezoid cuts short). The differences from the
+  samples' trapezoid are returned by :func:`propagate` and added to the
+  run's energies and mean powers; the stored samples stay those of the
+  sampling rate.
+
 Consequences, each tested (``tests/test_nonlinear.py``):
 
 * with every element inactive (zero bus voltage and diode drops, a
@@ -94,27 +118,26 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   the LTI path at 500 Hz (``DEFAULT_SAMPLE_RATE``);
 * the energy audit (road input = harvested + every loss + change of stored
   energy, :meth:`NonlinearResults.energy_audit`) checks that the power
-  terms, integrated over the samples, account for the trajectory the
-  integrator produced. On the test records with every element on it
-  closes to 0.1 % at 500 Hz (``tests/test_nonlinear.py``), and so do 27
-  of the case study's 44 full-cycle nonlinear runs (median 0.06 %); it
-  does not where bridges work near their threshold and conduct in pulses
-  of one or two steps (the ball screw on a 48 V bus, class A road: 1.7 %
-  at 500 Hz) nor with the skyhook loads (0.8–0.9 %), whose resistance
-  jumps. For the bridges the residual is mostly the integrator's own
-  error, not the audit's quadrature: on a 4 s slice of that run (286
-  switching steps), the
-  exact integrals of the power terms over each step of the scheme's own
-  trajectory (the reference system driven by the inputs and channels as
-  the step holds them) leave 0.44 % of the slice's input where the
-  trapezoid leaves 0.8 %; the balance closes to rounding only if the
-  bridge's power is taken as the channel's :math:`g\\,i` instead of
-  :math:`V_0 |i|`, which differ in a step where a bridge switches (the
-  channel held linear across the switch). It falls about tenfold with each
-  doubling of the rate (0.20 % at 1000 Hz, 0.017 % at 2000 Hz), and the
-  harvest with it (the run's mean harvest 1.8 % below its 2000 Hz value at
-  500 Hz, 0.2 % at 1000 Hz). Locating the switches within a step would
-  remove it; not done yet.
+  terms, integrated as above, account for the trajectory the integrator
+  produced. On the test records with every element on it closes to 0.1 %
+  at 500 Hz (``tests/test_nonlinear.py``). The hardest case, bridges near
+  their threshold conducting in pulses of one or two steps (the ball screw
+  on a 48 V bus, class A road, 60 s at 86 km/h from 1180 s of WLTC class
+  3b), closes to 0.012 % at 500 Hz, 0.003 % at 1000 Hz and 0.0006 % at
+  2000 Hz, and its mean harvest at 500 Hz is 0.14 % below its 2000 Hz value
+  (without the three refinements: 1.1 %, 0.14 % and 0.011 %, the harvest
+  1.3 % below). Where the residual came from without them: a blocked
+  bridge's channel, held linear over the step, let a current flow inside
+  the step (zero only at the samples) whose work no power term books, and
+  the samples' trapezoid cut the conducting pulses short; the steps in
+  which a bridge switches carried little of it. The controlled loads leave
+  the largest residual (the skyhook loads of the loads chapter, up to
+  about 0.9 % over the cycle at 500 Hz): the channel :math:`(R_e -
+  R_{ref}) i` is held linear over a step while the controller moves
+  :math:`R_e`; it falls about tenfold from 500 to 2000 Hz (0.75 % and
+  0.08 % on 40 s of a ball screw at 86 km/h, class C road) and is not
+  treated yet (a table per resistance at its bounds, where skyhook spends
+  most of the time, would make those steps exact).
 
 References
 ----------
@@ -160,6 +183,8 @@ __all__ = [
 #: Power terms of :meth:`NonlinearResults.power_series`, per corner, W.
 POWER_TERMS = ("harvested", "battery_stored", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss",
                "viscous_loss", "clutch_loss", "stop_loss", "dissipated")
+#: Sub-steps of a step in which an element switches (the step is redone at ``dt / SUBSTEPS``).
+SUBSTEPS = 8
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
 assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
 _SPENT = ("harvested", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss", "viscous_loss",
@@ -330,58 +355,75 @@ class NonlinearModel:
         n, m = self.B.shape
         ng = self.E.shape[1]
         BE = np.hstack([self.B, self.E])
-        disc = lti.discretize_foh(self.A, BE, np.eye(n), np.zeros((n, m + ng)), key)
-        G0, G1 = disc.Gamma0, disc.Gamma1
         foh = t["foh"]
-        W0 = np.ascontiguousarray(G0[:, m:])
-        W1 = np.ascontiguousarray(G1[:, m:])
-        Wend = np.where(foh[None, :], W1, W0 + W1)
         Sx, Su = t["Sx"], t["Su"]
+
+        # the bridges (rectifier elements): bit r of a table's index set while bridge r is blocked throughout
+        # the step, its current held at zero: A + E_c h (h the row of the voltage that keeps it there), E_c = 0
+        rect = [e for e, kd in enumerate(t["el_kind"]) if kd in (_k.RECT, _k.RECT0)]
+        rect_bit = np.zeros(t["el_kind"].size, dtype=np.int64)
+        for r, e in enumerate(rect):
+            rect_bit[e] = 1 << r
+
+        def step_tables(h, mask):
+            A, E = self.A.copy(), self.E.copy()
+            for r, e in enumerate(rect):
+                if mask >> r & 1:
+                    c = t["el_ch"][e, 0]
+                    A += np.outer(self.E[:, c], Sx[t["el_y"][e, 1]])
+                    E[:, c] = 0.0
+            disc = lti.discretize_foh(A, np.hstack([self.B, E]), np.eye(n), np.zeros((n, m + ng)), h)
+            G0, G1 = disc.Gamma0, disc.Gamma1
+            W0 = np.ascontiguousarray(G0[:, m:])
+            W1 = np.ascontiguousarray(G1[:, m:])
+            Wend = np.where(foh[None, :], W1, W0 + W1)
+            return disc, G0, G1, W0, Wend
+
+        tabs_m = [step_tables(h, mask) for h in (key, key / SUBSTEPS, key / 2) for mask in range(1 << len(rect))]
+        disc, G0, G1, W0, Wend = tabs_m[0]
+        pc, pd, coef, _ = _power_rows(self)
+        pz_ptr, pz_idx, pz_val = _csr(pc)
+        pu_ptr, pu_idx, pu_val = _csr(pd)
         sx_ptr, sx_idx, sx_val = _csr(Sx)
         su_ptr, su_idx, su_val = _csr(Su)
         tabs = dict(
-            PhiT=np.ascontiguousarray(disc.Phi.T),
-            G0T=np.ascontiguousarray(G0[:, :m].T),
-            G1T=np.ascontiguousarray(G1[:, :m].T),
-            W0T=np.ascontiguousarray(W0.T),
-            WendT=np.ascontiguousarray(Wend.T),
+            PhiT=np.ascontiguousarray(np.stack([d.Phi.T for d, *_ in tabs_m])),
+            G0T=np.ascontiguousarray(np.stack([g0[:, :m].T for _, g0, *_ in tabs_m])),
+            G1T=np.ascontiguousarray(np.stack([g1[:, :m].T for _, _, g1, *_ in tabs_m])),
+            W0T=np.ascontiguousarray(np.stack([w0.T for *_, w0, _ in tabs_m])),
+            WendT=np.ascontiguousarray(np.stack([we.T for *_, we in tabs_m])),
             foh=foh,
             sx_ptr=sx_ptr, sx_idx=sx_idx, sx_val=sx_val,
             su_ptr=su_ptr, su_idx=su_idx, su_val=su_val,
-            Gy=np.ascontiguousarray(Sx @ Wend),
+            Gy=np.ascontiguousarray(np.stack([Sx @ we for *_, we in tabs_m])),
             el_kind=t["el_kind"],
             el_ch=t["el_ch"],
             el_y=t["el_y"],
             el_par=t["el_par"],
             el_aux=t["el_aux"],
+            nsub=SUBSTEPS,
+            rect_bit=rect_bit,
+            power_rows=(pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val),
+            pcoef=coef,
         )
         self._cache[key] = tabs
         return tabs
 
 
-def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -> dict:
-    """The arguments of ``ehsa._kernels_nonlinear.summary_pass`` for ``model`` (cached per rate and seats).
+def _power_rows(model: "NonlinearModel"):
+    """The rows of :data:`ehsa._kernels_nonlinear.SUMMARY_OUTPUTS` at every corner and the power terms' constants.
 
-    The output rows of :data:`ehsa._kernels_nonlinear.SUMMARY_OUTPUTS` at
-    every corner (a zero row where a corner has no such output), the pitch
-    velocity, and per acceleration channel (the CoG's bounce, then one per
-    seat) the acceleration ``a = c_x x + c_g g + D u``, its rate
-    ``c_x (A x + B u + E g)`` and its feedthrough ``c_g g + D u``: the
-    Hermite data of the linear pass's weighting filter
-    (:func:`ehsa.metrics.discrete_weighting`), whose differences from sample
-    to sample carry the inputs' and the channels' share of the rate (exact
-    for the first-order-held channels, whose value is linear over a step;
-    the clutch forces, held constant over a step, jump at the samples).
+    Returns ``(C rows, D rows, coef, tyre_col)``: rows over the augmented
+    state and the inputs (a zero row where a corner has no such output),
+    ``coef`` (nc, len(SUMMARY_COEFFICIENTS)) and each corner's tyre element
+    column (-1: none); shared by the summary pass and the integrator's
+    sub-stepped power integrals (cached).
     """
-    from .metrics import discrete_weighting
-
-    key = ("<summary tables>", float(sample_rate), seats)
-    out = model._cache.get(key)
+    out = model._cache.get("<power rows>")
     if out is not None:
         return out
     labels = model.output_labels
     nz = len(model.state_labels)
-    n, ng = model.n_states, model.n_channels
     m = model.B.shape[1]
     rows_c, rows_d = [], []
     for q in _k.SUMMARY_OUTPUTS:
@@ -393,33 +435,6 @@ def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -
             else:
                 rows_c.append(np.zeros(nz))
                 rows_d.append(np.zeros(m))
-    pitch = bool(model.pitch_from_acceleration and "accel_x" in model.input_labels)
-    if pitch:
-        rows_c.append(model.C[labels.index("pitch_velocity")])
-        rows_d.append(model.D[labels.index("pitch_velocity")])
-    row_acc = len(rows_c)
-
-    def channel(weights):
-        if len(weights) == 1:  # the output itself, to the bit
-            ca, da = model.C[labels.index(weights[0][0])], model.D[labels.index(weights[0][0])]
-        else:
-            ca = sum(w * model.C[labels.index(lab)] for lab, w in weights)
-            da = sum(w * model.D[labels.index(lab)] for lab, w in weights)
-        cx, cg = ca[:n], ca[n : n + ng]
-        rate = np.concatenate([cx @ model.A, cx @ model.E, np.zeros(nz - n - ng)])
-        feed = np.concatenate([np.zeros(n), cg, np.zeros(nz - n - ng)])
-        return [(ca, da), (rate, cx @ model.B), (feed, da)]
-
-    chans = [channel([("bounce_acceleration", 1.0)])]
-    for x, y in seats:
-        if "pitch_acceleration" in labels:
-            chans.append(channel([("bounce_acceleration", 1.0), ("pitch_acceleration", -x), ("roll_acceleration", y)]))
-        else:
-            chans.append(channel([("bounce_acceleration", 1.0)]))
-    for ch in chans:
-        for c_row, d_row in ch:
-            rows_c.append(c_row)
-            rows_d.append(d_row)
     coef = np.zeros((len(model.corners), len(_k.SUMMARY_COEFFICIENTS)))
     tyre_col = np.full(len(model.corners), -1, dtype=np.int64)
     for j, (info, nli) in enumerate(zip(model.corner_info, model.nonlinear_info)):
@@ -453,6 +468,64 @@ def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -
             coef[j, col["has_stops"]] = 1.0
         if nli["channels"].get("tyre") is not None:
             tyre_col[j] = model.element_labels.index(f"tyre_{model.corners[j]}")
+    out = (np.array(rows_c), np.array(rows_d), np.ascontiguousarray(coef), tyre_col)
+    model._cache["<power rows>"] = out
+    return out
+
+
+def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -> dict:
+    """The arguments of ``ehsa._kernels_nonlinear.summary_pass`` for ``model`` (cached per rate and seats).
+
+    The output rows of :data:`ehsa._kernels_nonlinear.SUMMARY_OUTPUTS` at
+    every corner (a zero row where a corner has no such output), the pitch
+    velocity, and per acceleration channel (the CoG's bounce, then one per
+    seat) the acceleration ``a = c_x x + c_g g + D u``, its rate
+    ``c_x (A x + B u + E g)`` and its feedthrough ``c_g g + D u``: the
+    Hermite data of the linear pass's weighting filter
+    (:func:`ehsa.metrics.discrete_weighting`), whose differences from sample
+    to sample carry the inputs' and the channels' share of the rate (exact
+    for the first-order-held channels, whose value is linear over a step;
+    the clutch forces, held constant over a step, jump at the samples).
+    """
+    from .metrics import discrete_weighting
+
+    key = ("<summary tables>", float(sample_rate), seats)
+    out = model._cache.get(key)
+    if out is not None:
+        return out
+    labels = model.output_labels
+    nz = len(model.state_labels)
+    n, ng = model.n_states, model.n_channels
+    m = model.B.shape[1]
+    prows_c, prows_d, coef, tyre_col = _power_rows(model)
+    rows_c, rows_d = list(prows_c), list(prows_d)
+    pitch = bool(model.pitch_from_acceleration and "accel_x" in model.input_labels)
+    if pitch:
+        rows_c.append(model.C[labels.index("pitch_velocity")])
+        rows_d.append(model.D[labels.index("pitch_velocity")])
+    row_acc = len(rows_c)
+
+    def channel(weights):
+        if len(weights) == 1:  # the output itself, to the bit
+            ca, da = model.C[labels.index(weights[0][0])], model.D[labels.index(weights[0][0])]
+        else:
+            ca = sum(w * model.C[labels.index(lab)] for lab, w in weights)
+            da = sum(w * model.D[labels.index(lab)] for lab, w in weights)
+        cx, cg = ca[:n], ca[n : n + ng]
+        rate = np.concatenate([cx @ model.A, cx @ model.E, np.zeros(nz - n - ng)])
+        feed = np.concatenate([np.zeros(n), cg, np.zeros(nz - n - ng)])
+        return [(ca, da), (rate, cx @ model.B), (feed, da)]
+
+    chans = [channel([("bounce_acceleration", 1.0)])]
+    for x, y in seats:
+        if "pitch_acceleration" in labels:
+            chans.append(channel([("bounce_acceleration", 1.0), ("pitch_acceleration", -x), ("roll_acceleration", y)]))
+        else:
+            chans.append(channel([("bounce_acceleration", 1.0)]))
+    for ch in chans:
+        for c_row, d_row in ch:
+            rows_c.append(c_row)
+            rows_d.append(d_row)
     veh = model.vehicle
     lay = np.array([len(model.corners), len(chans), row_acc - 1 if pitch else -1, row_acc,
                     model.input_labels.index("accel_x") if pitch else -1], dtype=np.int64)
@@ -687,7 +760,9 @@ def assemble_nonlinear(vehicle, harvesters, *, limits: SuspensionLimits | None =
         c = channel(f"load_voltage_{corners[j]}", e_col, True)
         ch_of[("load", j)] = c
         if info["kind"] == "rectifier_battery":
-            element(_k.RECT if has_l else _k.RECT0, j, [c], [y0], [info["threshold"]])
+            # second measurement: the voltage that keeps the current at zero (e - R i; without inductance e)
+            yv = meas(info["inductance"] * A[cur_index[j]]) if has_l else y0
+            element(_k.RECT if has_l else _k.RECT0, j, [c], [y0, yv], [info["threshold"]])
         else:
             cl = info["controlled"]
             a = len(aux_labels)
@@ -887,7 +962,7 @@ def assemble_nonlinear(vehicle, harvesters, *, limits: SuspensionLimits | None =
     )
 
 
-def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None):
+def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=None):
     """Integrate ``model`` over the inputs ``u`` (N, m) sampled every ``dt`` seconds.
 
     Parameters
@@ -919,7 +994,13 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None):
         compression clutch engaged; tyre 0 on the road, 1 lifted off; stops 0
         free, −1 on the bump stop, +1 on the rebound stop.
     stats : dict
-        ``unconverged_steps``, ``active_set_iterations``, ``switching_steps``.
+        ``unconverged_steps``, ``active_set_iterations``, ``switching_steps``;
+        ``substepped_steps`` (nsw,) the steps ``k`` (sample k to k + 1)
+        redone in ``SUBSTEPS`` sub-steps because an element switched
+        within them, and ``substep_energy`` (nsw, len(POWER_TERMS), nc), J:
+        in each, the power terms' integral over the sub-steps minus the
+        trapezoid of its two samples (what the samples' quadrature misses;
+        the run's energies and means add it).
     """
     u = np.ascontiguousarray(np.asarray(u, dtype=float))
     n, m = model.B.shape
@@ -948,15 +1029,22 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None):
     N = u.shape[0]
     out = np.empty((N, nz))
     modes = np.empty((N, ne), dtype=np.int8)
-    stats = np.zeros(3, dtype=np.int64)
+    stats = np.zeros(4, dtype=np.int64)
     x0 = np.ascontiguousarray(z0[:n])
     g0 = np.ascontiguousarray(z0[n : n + ng])
-    _k.integrate(tabs["PhiT"], tabs["G0T"], tabs["G1T"], tabs["W0T"], tabs["WendT"], tabs["foh"],
-                 tabs["sx_ptr"], tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"],
-                 tabs["Gy"], u, x0, g0, modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"],
-                 tabs["el_aux"], out, modes, stats)
+    weight = np.ones(u.shape[0]) if moving is None else np.ascontiguousarray(moving, dtype=float).reshape(-1)
+    if weight.shape != (u.shape[0],):
+        raise ValueError(f"moving must have {u.shape[0]} elements (one per sample), got {weight.size}")
+    c_all, c_mov = _k.integrate(
+        tabs["PhiT"], tabs["G0T"], tabs["G1T"], tabs["W0T"], tabs["WendT"], tabs["foh"], tabs["sx_ptr"],
+        tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"], tabs["Gy"], u, x0, g0,
+        modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"], tabs["el_aux"], out, modes, stats,
+        tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight)
+    nc = len(model.corners)
     return out, modes, dict(unconverged_steps=int(stats[0]), active_set_iterations=int(stats[1]),
-                            switching_steps=int(stats[2]))
+                            switching_steps=int(stats[2]), substepped_steps=int(stats[3]),
+                            quadrature_correction=c_all.reshape(len(POWER_TERMS), nc),
+                            quadrature_correction_moving=c_mov.reshape(len(POWER_TERMS), nc))
 
 
 def _modes_of(model: NonlinearModel, tabs: dict, z0: np.ndarray, u0: np.ndarray) -> np.ndarray:
@@ -1093,6 +1181,10 @@ class NonlinearResults:
         if out is None:
             out = summary_pass(self.model, self.states, self.inputs, self.modes, self.moving, self.sample_rate,
                                seats)
+            # the sub-stepped steps' integrals (ehsa.nonlinear.propagate): what the samples' trapezoid misses
+            nt, nc = len(POWER_TERMS), len(self.corners)
+            out["correction_all"] = self.meta.get("quadrature_correction", np.zeros((nt, nc)))
+            out["correction_moving"] = self.meta.get("quadrature_correction_moving", np.zeros((nt, nc)))
             self._cache[key] = out
         return out
 
@@ -1102,10 +1194,16 @@ class NonlinearResults:
         return float(self.position[-1] - self.position[0])
 
     def _energies(self) -> dict:
-        """Energy of each power term over the whole run, term -> (ncorner,), J (trapezoidal rule on the samples)."""
+        """Energy of each power term over the whole run, term -> (ncorner,), J.
+
+        The trapezoidal rule on the samples, and in each step the integrator
+        redid in sub-steps (an element switched within it) the trapezoid on
+        the sub-steps instead (:func:`propagate`'s ``substep_energy``).
+        """
         s = self._summary()
         dt = 1.0 / self.sample_rate
-        return {t: dt * (s["all"][k] - 0.5 * (s["first"][k] + s["last"][k])) for k, t in enumerate(POWER_TERMS)}
+        return {t: dt * (s["all"][k] - 0.5 * (s["first"][k] + s["last"][k])) + s["correction_all"][k]
+                for k, t in enumerate(POWER_TERMS)}
 
     def mean_powers(self, moving_only: bool = True) -> pd.DataFrame:
         """Mean powers per corner and the energies over the run.
@@ -1130,7 +1228,9 @@ class NonlinearResults:
         if n == 0:
             raise ValueError("the vehicle never moves in this run: no moving-time mean exists")
         sums = s["moving"] if moving_only else s["all"]
-        table = {t: sums[k] / n for k, t in enumerate(POWER_TERMS)}
+        corr = s["correction_moving"] if moving_only else s["correction_all"]
+        rate = self.sample_rate
+        table = {t: (sums[k] + rate * corr[k]) / n for k, t in enumerate(POWER_TERMS)}
         E = self._energies()
         km = self.distance / 1000.0
         table["energy_Wh"] = E["harvested"] / 3600.0

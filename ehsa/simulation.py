@@ -866,7 +866,8 @@ def simulate(
     drive = _drive(vehicle, cycle, sample_rate, road_class=road_class, seed=seed, wheel_input=wheel_input, band=band,
                    road=road)
     if isinstance(model, NonlinearModel):
-        z, modes, stats = _propagate_nonlinear(model, drive.u, 1.0 / float(sample_rate))
+        z, modes, stats = _propagate_nonlinear(model, drive.u, 1.0 / float(sample_rate),
+                                               moving=drive.speed > MOVING_SPEED)
         meta = dict({k: v for k, v in drive.meta.items() if k != "corners"},
                     pitch_from_acceleration=model.pitch_from_acceleration, samples=int(drive.u.shape[0]),
                     keep_states=True, seats=seats, nonlinear=True, **stats)

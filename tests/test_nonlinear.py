@@ -213,18 +213,18 @@ def near_threshold_runs():
     return {fs: simulate(TWIZY_45, dev, cyc, road_class="A", seed=0, sample_rate=fs) for fs in (500.0, 1000.0, 2000.0)}
 
 
-def test_near_threshold_the_audit_residual_is_the_integrators_convergent_error(near_threshold_runs):
-    # the residual is the scheme's error in the steps where a bridge switches (ehsa.nonlinear's docstring): it
-    # falls with the step much faster than a quadrature's error would, and the harvest converges with it
+def test_near_threshold_the_audit_residual_and_the_harvest_converge_with_the_step(near_threshold_runs):
+    # with the switching steps redone in sub-steps, a blocked bridge's current held at zero and Simpson's rule
+    # over the conducting steps (ehsa.nonlinear's docstring), what is left falls at least as the step's square,
+    # and the harvest at 500 Hz is within 0.3 % of its 2000 Hz value (it was 1.3 % below without them)
     res = {fs: abs(r.energy_audit()["relative_residual"]) for fs, r in near_threshold_runs.items()}
-    assert res[1000.0] < res[500.0] / 5 and res[2000.0] < res[1000.0] / 5 and res[2000.0] < 1e-3
+    assert res[1000.0] < res[500.0] / 3 and res[2000.0] < res[1000.0] / 3 and res[2000.0] < 1e-4
     h = {fs: r.mean_powers()["harvested"].sum() for fs, r in near_threshold_runs.items()}
-    assert abs(h[1000.0] / h[2000.0] - 1) < abs(h[500.0] / h[2000.0] - 1) / 4
+    assert abs(h[500.0] / h[2000.0] - 1) < 3e-3 and abs(h[1000.0] / h[2000.0] - 1) < 1e-3
     assert 0.05 < near_threshold_runs[500.0].conduction_fraction().mean() < 0.2  # a pulsed bridge indeed
+    assert near_threshold_runs[500.0].meta["substepped_steps"] > 0
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15: near its threshold a bridge's switching steps cost the 500 Hz "
-                                        "integrator ~1 % of the energy; switches are not located within a step")
 def test_near_threshold_the_audit_closes_to_a_tenth_of_a_percent_at_500_hz(near_threshold_runs):
     assert abs(near_threshold_runs[500.0].energy_audit()["relative_residual"]) < 1e-3
 
@@ -253,8 +253,10 @@ def test_rectifier_blocks_below_its_threshold(wltc_slice):
         emf = dev.emf_constant * np.abs(r["strut_velocity_FL"])
         assert np.all(emf[~blocked] > 0.9 * dev.load.threshold)
         mp = r.mean_powers()
+        corr = r.meta["quadrature_correction_moving"][nonlinear.POWER_TERMS.index("battery_stored")]
         np.testing.assert_allclose(mp["battery_stored"], bus * np.array(
-            [np.mean(np.abs(r[f"current_{c}"])[r.moving]) for c in r.corners]), rtol=1e-12)
+            [np.sum(np.abs(r[f"current_{c}"])[r.moving]) for c in r.corners]) / r.moving.sum()
+            + corr * r.sample_rate / r.moving.sum(), rtol=1e-12)
     assert 0 < frac[48.0] < frac[12.0] < 1
 
 
@@ -337,9 +339,13 @@ def _plain_summaries(r):
     P = r.power_series()
     w = r.moving
     dt = 1.0 / r.sample_rate
-    means = {col: P[col].to_numpy()[w].mean() for col in P}
-    means_all = {col: P[col].to_numpy().mean() for col in P}
-    energy = {col: np.trapezoid(P[col].to_numpy(), dx=dt) for col in P}
+    # the integrals the integrator adds where the samples' trapezoid falls short (ehsa.nonlinear.propagate)
+    ca, cm = r.meta["quadrature_correction"], r.meta["quadrature_correction_moving"]
+    corr = {f"{t}_{c}": (ca[k, j], cm[k, j]) for k, t in enumerate(nonlinear.POWER_TERMS)
+            for j, c in enumerate(r.corners)}
+    means = {col: (P[col].to_numpy()[w].sum() + corr[col][1] / dt) / w.sum() for col in P}
+    means_all = {col: (P[col].to_numpy().sum() + corr[col][0] / dt) / w.size for col in P}
+    energy = {col: np.trapezoid(P[col].to_numpy(), dx=dt) + corr[col][0] for col in P}
     m = r.model
     road = 0.0
     for j, c in enumerate(r.corners):
