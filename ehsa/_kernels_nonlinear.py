@@ -189,83 +189,20 @@ def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, pz_ptr, pz_idx, pz_val
         p[9 * nc + j] = yp[5 * nc + j] * v
 
 
-# Not inlined (Numba's inliner refuses this many arguments); it is only ever compiled as integrate's callee.
-@numba.njit(cache=True, nogil=True, boundscheck=False)
-def _simpson(k, x_st, g_st, dR_st, md_st, x, g, dR, mode, gs, u, th, PhiT, G0T, G1T, W0T, WendT, foh, rect_bit, el_aux,
-             el_par, el_ch, el_y, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, smask, n, ng, m, um, xm, gm, zb,
-             pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef, p0, pm, p1, dt, weight, corr_all, corr_mov):
-    """Simpson's rule instead of the trapezoid for the power terms over a step in which a bridge conducts.
-
-    Only a bridge with a threshold (``V_0 > 0``): near it the current flows
-    in pulses a step or two long, which the samples' trapezoid cuts short;
-    without one the bridge is its series resistor, integrated as the LTI
-    path integrates a resistor.
-
-    The step is the exact linear step of its modes (a conducting bridge's
-    channel is constant), so its midpoint state comes from the half-step
-    tables ``th`` with the channels as the step holds them; the difference
-    from the samples' trapezoid, ``(2 dt / 3) (p_mid - (p_0 + p_1) / 2)``,
-    is added to ``corr_all`` (and weighted by the step's ``weight`` to
-    ``corr_mov``).
-    """
-    need = False
-    for e in range(rect_bit.shape[0]):
-        if rect_bit[e] != 0 and (md_st[e] != 0 or mode[e] != 0) and el_par[e, 0] > 0.0:
-            need = True
-    if not need:
-        return
-    for c in range(m):
-        um[c] = 0.5 * (u[k, c] + u[k + 1, c])
-    for c in range(ng):
-        gm[c] = 0.5 * (gs[c] + g[c]) if foh[c] else g[c]
-    P = PhiT[th]
-    G0 = G0T[th]
-    G1 = G1T[th]
-    W0 = W0T[th]
-    We = WendT[th]
-    for i in range(n):
-        xm[i] = 0.0
-    for c in range(m):
-        a = u[k, c]
-        b = um[c]
-        for i in range(n):
-            xm[i] += G0[c, i] * a + G1[c, i] * b
-    for s in range(n):
-        xs = x_st[s]
-        for i in range(n):
-            xm[i] += P[s, i] * xs
-    for c in range(ng):
-        a = gs[c]
-        b = gm[c]
-        if a != 0.0 or b != 0.0:
-            for i in range(n):
-                xm[i] += W0[c, i] * a + We[c, i] * b
-    for e in range(rect_bit.shape[0]):  # a bridge blocked throughout reads its open-circuit voltage
-        if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
-            q = el_y[e, 1]
-            acc = 0.0
-            for t in range(sx_ptr[q], sx_ptr[q + 1]):
-                acc += sx_val[t] * xm[sx_idx[t]]
-            for t in range(su_ptr[q], su_ptr[q + 1]):
-                acc += su_val[t] * um[su_idx[t]]
-            gm[el_ch[e, 0]] = acc
-    _power_terms(x_st, g_st, dR_st, el_aux, el_par, u[k], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val,
-                 yp, pcoef, p0)
-    _power_terms(xm, gm, dR, el_aux, el_par, um, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef,
-                 pm)
-    _power_terms(x, g, dR, el_aux, el_par, u[k + 1], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp,
-                 pcoef, p1)
-    wk = 0.5 * (weight[k] + weight[k + 1])
-    for r in range(p0.shape[0]):
-        cr = (2.0 * dt / 3.0) * (pm[r] - 0.5 * (p0[r] + p1[r]))
-        corr_all[r] += cr
-        corr_mov[r] += wk * cr
+@numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
+def _row(ptr, idx, val, q, x, g, n):
+    """Row ``q`` of a CSR table over the augmented state ``[x, g]`` (no entries on the aux part)."""
+    acc = 0.0
+    for t in range(ptr[q], ptr[q + 1]):
+        c = idx[t]
+        acc += val[t] * (x[c] if c < n else g[c - n])
+    return acc
 
 
 @numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
               g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
-              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight):
+              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
     ``PhiT`` is the step matrix transposed and ``W0T``, ``WendT`` the channel
@@ -291,11 +228,27 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     redone step the power terms of :data:`SUMMARY_TERMS` (output rows CSR
     ``pz_*`` over the augmented state and ``pu_*`` over the inputs, the
     rows of :data:`SUMMARY_OUTPUTS` of :func:`summary_pass`, constants
-    ``pcoef``) are integrated by the trapezoid on the sub-steps; returned:
-    ``steps`` (nsw,) the redone steps ``k`` (from sample k to k + 1) and
-    ``corr`` (nsw, nt * nc) each one's sub-step integral minus the
-    trapezoid of its two samples, J (row ``t * nc + j``): what the samples'
-    quadrature misses in that step.
+    ``pcoef``) are integrated by the trapezoid on the sub-steps.
+
+    A bridge blocked at both ends of a (sub-)step is blocked throughout: the
+    step uses the tables of the reference with that bridge's current held
+    at zero (``PhiT`` etc. are stacked, (3T, ...): index ``mask`` for the
+    step, ``T + mask`` for the sub-step and ``2T + mask`` for the half step,
+    bit ``rect_bit[e]`` of ``mask`` set for such a bridge), and its channel
+    reads the open-circuit voltage (measurement ``el_y[e, 1]``).
+
+    Over a step not redone in which a bridge with a threshold conducts, the
+    power terms that follow the current (``harvested``, ``battery_stored``,
+    ``copper_loss``, ``diode_loss``, the ``(k_f - k_e) i v_d`` part of
+    ``mechanical_loss``) at the corners ``sim_corner`` are integrated by
+    Simpson's rule: the midpoint state from the half-step tables (only the
+    states ``sim_idx`` that the rows ``sr_*`` read: the current, then the
+    drive velocity, per corner), the channels as the step holds them.
+
+    Returns ``corr_all``, ``corr_mov`` (nt * nc,), J (row ``t * nc + j``):
+    these integrals minus the samples' trapezoid over the same steps, summed
+    over all steps and weighted by the step's ``weight`` (the mean of its
+    two samples': 1 moving, 0 not).
     """
     N, m = u.shape
     n = PhiT.shape[1]
@@ -359,7 +312,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     gm = np.empty(ng)
     has_rect = False
     for e in range(ne):
-        if rect_bit[e] != 0:
+        if rect_bit[e] != 0 and el_par[e, 0] > 0.0:
             has_rect = True
     h_s = dt / nsub
     # measurements at the first sample
@@ -745,10 +698,71 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                 switched = True
                 if not switched:
                     if has_rect:
-                        _simpson(k, x_st, g_st, dR_st, md_st, x, g, dR, mode, gs, u, tix + 2 * T, PhiT, G0T, G1T, W0T,
-                                 WendT, foh, rect_bit, el_aux, el_par, el_ch, el_y, sx_ptr, sx_idx, sx_val, su_ptr,
-                                 su_idx, su_val, smask, n, ng, m, ua, xm, gm, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx,
-                                 pu_val, yp, pcoef, p_st, p_a, p_b, dt, weight, corr_all, corr_mov)
+                        # Simpson's rule instead of the trapezoid for the electrical power terms over a step in which a bridge
+                        # with a threshold conducts (see the docstring's last paragraph)
+                            need = False
+                            for e in range(rect_bit.shape[0]):
+                                if rect_bit[e] != 0 and (md_st[e] != 0 or mode[e] != 0) and el_par[e, 0] > 0.0:
+                                    need = True
+                            if need:
+                                for c in range(m):
+                                    ua[c] = 0.5 * (u[k, c] + u[k + 1, c])
+                                for c in range(ng):
+                                    gm[c] = 0.5 * (gs[c] + g[c]) if foh[c] else g[c]
+                                Ps = PhiT[tix + 2 * T]
+                                G0s = G0T[tix + 2 * T]
+                                G1s = G1T[tix + 2 * T]
+                                W0s = W0T[tix + 2 * T]
+                                Wes = WendT[tix + 2 * T]
+                                for ii in range(sim_idx.shape[0]):
+                                    i = sim_idx[ii]
+                                    acc = 0.0
+                                    for c in range(m):
+                                        acc += G0s[c, i] * u[k, c] + G1s[c, i] * ua[c]
+                                    for s in range(n):
+                                        acc += Ps[s, i] * x_st[s]
+                                    for c in range(ng):
+                                        acc += W0s[c, i] * gs[c] + Wes[c, i] * gm[c]
+                                    xm[i] = acc
+                                for e in range(rect_bit.shape[0]):  # a bridge blocked throughout reads its open-circuit voltage
+                                    if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
+                                        q = el_y[e, 1]
+                                        acc = 0.0
+                                        for t in range(sx_ptr[q], sx_ptr[q + 1]):
+                                            acc += sx_val[t] * xm[sx_idx[t]]
+                                        for t in range(su_ptr[q], su_ptr[q + 1]):
+                                            acc += su_val[t] * ua[su_idx[t]]
+                                        gm[el_ch[e, 0]] = acc
+                                wk = 0.5 * (weight[k] + weight[k + 1])
+                                for j in range(nc):
+                                    if sim_corner[j] == 0:
+                                        continue
+                                    ri, hr, vb, dv, ci = pcoef[j, 0], pcoef[j, 1], pcoef[j, 2], pcoef[j, 4], pcoef[j, 7]
+                                    i0 = _row(sr_ptr, sr_idx, sr_val, j, x_st, g_st, n)
+                                    i1 = _row(sr_ptr, sr_idx, sr_val, j, x, g, n)
+                                    im = _row(sr_ptr, sr_idx, sr_val, j, xm, gm, n)
+                                    v0 = _row(sr_ptr, sr_idx, sr_val, nc + j, x_st, g_st, n)
+                                    v1 = _row(sr_ptr, sr_idx, sr_val, nc + j, x, g, n)
+                                    vm = _row(sr_ptr, sr_idx, sr_val, nc + j, xm, gm, n)
+                                    f = 2.0 * dt / 3.0
+                                    d2 = im * im - 0.5 * (i0 * i0 + i1 * i1)
+                                    d1 = abs(im) - 0.5 * (abs(i0) + abs(i1))
+                                    dm = im * vm - 0.5 * (i0 * v0 + i1 * v1)
+                                    cr0 = f * (hr * d2 + vb * d1)
+                                    cr1 = f * vb * d1
+                                    cr2 = f * ri * d2
+                                    cr3 = f * dv * d1
+                                    cr4 = f * ci * dm
+                                    corr_all[j] += cr0
+                                    corr_mov[j] += wk * cr0
+                                    corr_all[nc + j] += cr1
+                                    corr_mov[nc + j] += wk * cr1
+                                    corr_all[2 * nc + j] += cr2
+                                    corr_mov[2 * nc + j] += wk * cr2
+                                    corr_all[3 * nc + j] += cr3
+                                    corr_mov[3 * nc + j] += wk * cr3
+                                    corr_all[4 * nc + j] += cr4
+                                    corr_mov[4 * nc + j] += wk * cr4
                     break
                 for i in range(n):
                     x[i] = x_st[i]

@@ -71,17 +71,17 @@ others (``ehsa._kernels_nonlinear.integrate``):
   channel's direction removed; one table per set of such bridges), so the
   mechanics feel no current inside the step, and the channel reads the
   open-circuit voltage;
-* a step in which an element switches (a mode at its end differs from the
-  one at its start; a bridge without threshold excepted, it is its resistor)
-  is redone from its start in ``SUBSTEPS`` (8) sub-steps, the inputs linear
-  between the samples, each with its own active-set solve: the switch is
-  located to a sub-step, and the sample at the step's end is the
-  sub-stepped result;
-* over a redone step the power terms are integrated by the trapezoid on
-  the sub-steps, and over a step in which a bridge with a threshold
-  conducts by Simpson's rule (the midpoint state from the half-step tables;
-  near its threshold the current flows in pulses a step or two long,
-  which the samples' trapezoid cuts short). The differences from the
+* over a step in which a bridge with a threshold conducts, the power terms
+  that follow its current are integrated by Simpson's rule (the midpoint
+  state from the half-step tables; near its threshold the current flows in
+  pulses a step or two long, which the samples' trapezoid cuts short);
+* optionally (``SUBSTEPS`` > 1; off by default for speed) a step in which
+  an element switches (a mode at its end differs from the one at its
+  start; a bridge without threshold excepted, it is its resistor) is redone
+  from its start in ``SUBSTEPS`` sub-steps, the inputs linear between the
+  samples, each with its own active-set solve: the switch is located to a
+  sub-step, the sample at the step's end is the sub-stepped result, and
+  the power terms over it are integrated on the sub-steps. The differences from the
   samples' trapezoid are returned by :func:`propagate` and added to the
   run's energies and mean powers; the stored samples stay those of the
   sampling rate.
@@ -123,10 +123,12 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   at 500 Hz (``tests/test_nonlinear.py``). The hardest case, bridges near
   their threshold conducting in pulses of one or two steps (the ball screw
   on a 48 V bus, class A road, 60 s at 86 km/h from 1180 s of WLTC class
-  3b), closes to 0.012 % at 500 Hz, 0.003 % at 1000 Hz and 0.0006 % at
-  2000 Hz, and its mean harvest at 500 Hz is 0.14 % below its 2000 Hz value
-  (without the three refinements: 1.1 %, 0.14 % and 0.011 %, the harvest
-  1.3 % below). Where the residual came from without them: a blocked
+  3b), closes to 0.07 % at 500 Hz, 0.018 % at 1000 Hz and 0.007 % at
+  2000 Hz, and its mean harvest at 500 Hz is within 0.04 % of its 2000 Hz
+  value (without the refinements: 1.1 %, 0.14 % and 0.011 %, the harvest
+  1.3 % below); with the switching steps redone in 8 sub-steps, 0.012 % at
+  500 Hz (what is left sits in those steps), for 0.8 s more of CPU on the
+  full-cycle benchmark (``benchmarks/README.md``). Where the residual came from without them: a blocked
   bridge's channel, held linear over the step, let a current flow inside
   the step (zero only at the samples) whose work no power term books, and
   the samples' trapezoid cut the conducting pulses short; the steps in
@@ -183,8 +185,9 @@ __all__ = [
 #: Power terms of :meth:`NonlinearResults.power_series`, per corner, W.
 POWER_TERMS = ("harvested", "battery_stored", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss",
                "viscous_loss", "clutch_loss", "stop_loss", "dissipated")
-#: Sub-steps of a step in which an element switches (the step is redone at ``dt / SUBSTEPS``).
-SUBSTEPS = 8
+#: Sub-steps of a step in which an element switches (redone at ``dt / SUBSTEPS``; 1: not redone, the default:
+#: at 8 the audit near a threshold closes about six times better, the full-cycle benchmark costs 0.8 s more).
+SUBSTEPS = 1
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
 assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
 _SPENT = ("harvested", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss", "viscous_loss",
@@ -384,6 +387,22 @@ class NonlinearModel:
         pc, pd, coef, _ = _power_rows(self)
         pz_ptr, pz_idx, pz_val = _csr(pc)
         pu_ptr, pu_idx, pu_val = _csr(pd)
+        # Simpson's rows (ehsa._kernels_nonlinear._simpson): the current and the drive velocity per corner, the
+        # states they and the open-circuit voltages read, the corners with a threshold bridge
+        nc = len(self.corners)
+        outs = list(_k.SUMMARY_OUTPUTS)
+        sr = np.vstack([pc[outs.index("current") * nc : (outs.index("current") + 1) * nc],
+                        pc[outs.index("drive_velocity") * nc : (outs.index("drive_velocity") + 1) * nc]])
+        assert not sr[:, n + ng :].any() and not pd[outs.index("current") * nc : (outs.index("current") + 1) * nc].any()
+        sr_ptr, sr_idx, sr_val = _csr(sr)
+        used = set(int(c) for c in sr_idx if c < n)
+        for e in rect:
+            used |= set(int(c) for c in np.nonzero(Sx[t["el_y"][e, 1]])[0])
+        sim_corner = np.zeros(nc, dtype=np.int64)
+        for j, nli in enumerate(self.nonlinear_info):
+            ld = nli["load"]
+            if ld is not None and ld["kind"] == "rectifier_battery" and ld["threshold"] > 0:
+                sim_corner[j] = 1
         sx_ptr, sx_idx, sx_val = _csr(Sx)
         su_ptr, su_idx, su_val = _csr(Su)
         tabs = dict(
@@ -405,6 +424,7 @@ class NonlinearModel:
             rect_bit=rect_bit,
             power_rows=(pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val),
             pcoef=coef,
+            simpson=(np.array(sorted(used), dtype=np.int64), sr_ptr, sr_idx, sr_val, sim_corner),
         )
         self._cache[key] = tabs
         return tabs
@@ -1039,7 +1059,8 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         tabs["PhiT"], tabs["G0T"], tabs["G1T"], tabs["W0T"], tabs["WendT"], tabs["foh"], tabs["sx_ptr"],
         tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"], tabs["Gy"], u, x0, g0,
         modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"], tabs["el_aux"], out, modes, stats,
-        tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight)
+        tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight,
+        *tabs["simpson"])
     nc = len(model.corners)
     return out, modes, dict(unconverged_steps=int(stats[0]), active_set_iterations=int(stats[1]),
                             switching_steps=int(stats[2]), substepped_steps=int(stats[3]),
