@@ -15,8 +15,45 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 _FM = {"contract"}
+
+
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (LLVM's ``llvm.fma.f64``), for float64 ``a``, ``b``, ``c``."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        f64 = ir.DoubleType()
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(f64, [f64, f64, f64]), "llvm.fma.f64")
+        return builder.call(fn, args)
+
+    return sig, codegen
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def modal_power_into(pw_r, mu_r, mu_i, v, out):  # pragma: no cover - compiled
+    """``out = Λ^k v`` in modal coordinates, from the powers ``pw_r`` (real modes) and ``mu_r + i mu_i`` (pairs).
+
+    A pair's coordinates ``(a, b)`` advance as ``z = a − i b`` times ``μ``,
+    each part with one fused multiply-add, written out (the arithmetic numpy's
+    complex product has used for :func:`ehsa.lti._modal_power`), so the
+    chunks' start states are the same bits in :func:`ehsa.lti.propagate` and
+    in the streaming pass. Compiled without ``fastmath``: nothing else fuses.
+    """
+    nr = pw_r.shape[0]
+    nc = mu_r.shape[0]
+    for j in range(nr):
+        out[j] = pw_r[j] * v[j]
+    for q in range(nc):
+        a = v[nr + q]
+        nb = -v[nr + nc + q]  # z = a + i nb
+        out[nr + q] = _fma(mu_r[q], a, -(mu_i[q] * nb))
+        out[nr + nc + q] = -_fma(mu_r[q], nb, mu_i[q] * a)
 
 
 # The step kernels index with unsigned integers (while loops): numba then emits

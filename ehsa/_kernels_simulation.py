@@ -20,25 +20,9 @@ from __future__ import annotations
 
 import numba
 import numpy as np
-from llvmlite import ir
-from numba.core import cgutils, types
-from numba.extending import intrinsic
 
-from ._kernels_lti import full_steps, modal_steps
+from ._kernels_lti import _fma, full_steps, modal_power_into, modal_steps
 from ._kernels_metrics import weighting_step
-
-@intrinsic
-def _fma(typingctx, a, b, c):
-    """``a * b + c`` rounded once (LLVM's ``llvm.fma.f64``), for float64 ``a``, ``b``, ``c``."""
-    sig = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, signature, args):
-        f64 = ir.DoubleType()
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(f64, [f64, f64, f64]), "llvm.fma.f64")
-        return builder.call(fn, args)
-
-    return sig, codegen
-
 
 #: Outputs per corner read by the kernel, in its row order (the drive's only where a corner needs them).
 PASS_OUTPUTS = ("current", "strut_velocity", "device_force", "tire_force", "strut_displacement",
@@ -392,9 +376,110 @@ def trajectory_pass(x, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt
     return _reduce(part, peak, chan, chanpk, road, accin)
 
 
+#: Rows per step of :func:`streaming_pass`'s pipeline (whole blocks of the propagation, about this many).
+PIECE = 8192
+
+
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
-def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, bs, first_x, last_x, last,
-                   weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr):
+def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs, blk,
+             b0, b1, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last):  # pragma: no cover
+    """Propagate blocks ``b0 .. b1 - 1`` of ``blk`` (their first samples) and write their state rows into ``ring``.
+
+    The loop body of ``ehsa._kernels_lti.chunks`` and ``free_corrections``,
+    block by block: row ``k`` goes to ``ring[k % R]``. At the first block of
+    chunk ``c`` the state restarts from ``st0[c]``; with ``fuse`` (one-pass
+    scheme) the chunk's true start state is first computed from the end of
+    the previous chunk, as :meth:`ehsa.lti._Plan.true_starts` would
+    (``true[0]`` is given). ``ichunk[0]`` is the chunk being walked.
+    """
+    N = u.shape[0]
+    n = st.shape[0]
+    nchunk = starts.shape[0]
+    nr = lam_r.shape[0]
+    npair = sig.shape[0]
+    MyT_xi = MyT[:n]
+    for b in range(b0, b1):
+        k0 = blk[b]
+        c = ichunk[0]
+        if c + 1 < nchunk and k0 == starts[c + 1]:
+            c += 1
+            ichunk[0] = c
+            if fuse:
+                if c == 1:
+                    for j in range(n):
+                        prev[j] = 0.0
+                else:
+                    for j in range(n):
+                        prev[j] = true[c - 1, j]
+                tc = true[c]
+                modal_power_into(pw_r, mu_r, mu_i, prev, tc)
+                for j in range(n):
+                    tc[j] = tc[j] + st[j]
+            for j in range(n):
+                st[j] = st0[c, j]
+                zst[j] = true[c, j]
+        elif k0 == 0:
+            for j in range(n):
+                st[j] = st0[0, j]
+                zst[j] = true[0, j]
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        zend = min(lo + H, hi) if (H > 0 and c >= 1) else lo
+        k1 = min(hi, k0 + bs)
+        nb = k1 - k0
+        np.dot(u[k0:k1], HsT, F[:nb])
+        if modal:
+            modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
+        else:
+            full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
+        r = k0 % R
+        wrap = r + nb > R
+        out = tmp[:nb] if wrap else ring[r : r + nb]
+        np.dot(S[:nb], MyT, out)
+        if k0 < zend:
+            nz = min(k1, zend) - k0
+            for rr in range(nz):
+                for j in range(n):
+                    Z[rr, j] = zst[j]
+                for j in range(nr):
+                    zst[j] = lam_r[j] * zst[j]
+                for p in range(npair):
+                    ia = nr + p
+                    ib = nr + npair + p
+                    a = zst[ia]
+                    bb = zst[ib]
+                    zst[ia] = sig[p] * a + om[p] * bb
+                    zst[ib] = sig[p] * bb - om[p] * a
+            out[:nz] += np.dot(Z[:nz], MyT_xi)
+        if k0 == 0:
+            first_x[:] = out[0]
+        if k1 == N:
+            last[:] = S[nb - 1]
+            last_x[:] = out[nb - 1]
+        if wrap:
+            for rr in range(nb):
+                rk = (r + rr) % R
+                for j in range(n):
+                    ring[rk, j] = tmp[rr, j]
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def _consume(ring, R, lim, final, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
+             wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw, g):  # pragma: no cover
+    """Accumulate the complete groups of ``LANES`` samples from ``g[0]`` below ``lim`` (all of them if ``final``)."""
+    g0 = g[0]
+    while g0 + LANES <= lim or (final and g0 < lim):
+        L = min(LANES, lim - g0)
+        accumulate(ring, g0 % R, L, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                   wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+        g0 += L
+    g[0] = g0
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
+                   first_x, last_x, last, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
+                   wr):
     """:func:`trajectory_pass` of the states :func:`ehsa.lti.propagate` would return, without storing them.
 
     Walks the chunks of the propagation's plan (``ehsa.lti._Plan``) in order,
@@ -402,12 +487,22 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     uses, with its kernels and products: chunk ``c`` from ``st0[c]``, then,
     when ``H > 0`` (one-pass scheme), the free response of its true start
     state ``true[c]`` added to its first ``H`` rows as
-    ``ehsa._kernels_lti.free_corrections`` adds it. The state rows of a block
-    go to a small buffer, whose complete groups of ``LANES`` samples are
-    handed to :func:`accumulate` in order. So the states, and every sum, are
-    those of the stored trajectory to the bit, in O(bs) memory. Writes the
-    first and last state rows to ``first_x`` and ``last_x`` and the final
-    row ``[ξ, u]`` to ``last``; returns what :func:`trajectory_pass` returns.
+    ``ehsa._kernels_lti.free_corrections`` adds it. With ``fuse`` (one-pass
+    scheme) the true start states of chunks ``1 ..`` are computed on the way,
+    from the end of the chunk before (``Λ^L`` as ``pw_r``, ``mu_r + i mu_i``;
+    written to ``true``), so no pass of the chunks' ends comes first.
+
+    In steps, on a ring buffer of state rows (O(PIECE) memory): each step
+    propagates the next piece of about :data:`PIECE` rows (:func:`_produce`)
+    and hands the complete groups of ``LANES`` rows of the pieces before to
+    :func:`accumulate`, in order (:func:`_consume`). Each of the two walks
+    does what a single walk over a stored trajectory does, in the same
+    order, so the states and every sum are those of the stored trajectory
+    to the bit. (The two could run as a pipeline on two threads; with one
+    barrier per step that lost to a single thread on this machine when it
+    was busy: ``benchmarks/README.md``.) Writes the first and last state rows to ``first_x`` and
+    ``last_x`` and the final row ``[ξ, u]`` to ``last``; returns what
+    :func:`trajectory_pass` returns.
     """
     N, m = u.shape
     n = HsT.shape[1]
@@ -416,68 +511,43 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     nsum = 2 * len(PASS_PRODUCTS) * nc + 2 * nc
     xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw = _buffers(
         n, m, xp.shape[0] - 1, nsum, nc, lay[2], wc.shape[0])
-    stage = np.empty((bs + LANES, n))
+    # the blocks of every chunk (their first samples), and the pieces: runs of whole blocks of >= PIECE rows
+    nblk = 0
+    for c in range(nchunk):
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        nblk += (hi - lo + bs - 1) // bs
+    blk = np.empty(nblk + 1, dtype=np.int64)
+    i = 0
+    for c in range(nchunk):
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        for k0 in range(lo, hi, bs):
+            blk[i] = k0
+            i += 1
+    blk[nblk] = N
+    per = max(1, PIECE // bs)
+    npiece = (nblk + per - 1) // per
+    R = ((2 * (per * bs) + 2 * LANES + LANES - 1) // LANES) * LANES
+    ring = np.empty((R, n))
+    st, zst, prev, nxt = np.zeros(n), np.zeros(n), np.zeros(n), np.empty(n)
     F = np.empty((bs, n))
     S = np.empty((bs, n + m))
     Z = np.empty((bs, n))
-    nxt = np.empty(n)
-    MyT_xi = MyT[:n]
-    nr = lam_r.shape[0]
-    npair = sig.shape[0]
-    nst = 0  # rows waiting in the stage buffer: samples g0 .. g0 + nst - 1
-    g0 = 0
-    for c in range(nchunk):
-        st = st0[c].copy()
-        lo = starts[c]
-        hi = starts[c + 1] if c + 1 < nchunk else N
-        zend = min(lo + H, hi) if (H > 0 and c >= 1) else lo
-        zst = true[c].copy()
-        for k0 in range(lo, hi, bs):
-            k1 = min(hi, k0 + bs)
-            nb = k1 - k0
-            np.dot(u[k0:k1], HsT, F[:nb])
-            if modal:
-                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
-            else:
-                full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
-            out = stage[nst : nst + nb]
-            np.dot(S[:nb], MyT, out)
-            if k0 < zend:
-                nz = min(k1, zend) - k0
-                for r in range(nz):
-                    for j in range(n):
-                        Z[r, j] = zst[j]
-                    for j in range(nr):
-                        zst[j] = lam_r[j] * zst[j]
-                    for p in range(npair):
-                        ia = nr + p
-                        ib = nr + npair + p
-                        a = zst[ia]
-                        b = zst[ib]
-                        zst[ia] = sig[p] * a + om[p] * b
-                        zst[ib] = sig[p] * b - om[p] * a
-                out[:nz] += np.dot(Z[:nz], MyT_xi)
-            if k0 == 0:
-                first_x[:] = out[0]
-            if k1 == N:
-                last[:] = S[nb - 1]
-                last_x[:] = out[nb - 1]
-            nst += nb
-            off = 0
-            while nst - off >= LANES:
-                accumulate(stage, off, LANES, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws,
-                           wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q,
-                           wb, aw)
-                off += LANES
-                g0 += LANES
-            if off:
-                for r in range(nst - off):
-                    for j in range(n):
-                        stage[r, j] = stage[off + r, j]
-                nst -= off
-    if nst:
-        accumulate(stage, 0, nst, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
-                   wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+    tmp = np.empty((bs, n))
+    ichunk = np.zeros(1, dtype=np.int64)
+    g = np.zeros(1, dtype=np.int64)
+    for step in range(npiece + 1):
+        for task in range(2):
+            if task == 0:
+                if step < npiece:
+                    _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse,
+                             bs, blk, step * per, min(nblk, (step + 1) * per), ring, R, st, zst, prev, nxt, F, S, Z,
+                             tmp, ichunk, first_x, last_x, last)
+            elif step > 0:
+                _consume(ring, R, blk[min(nblk, step * per)], step == npiece, u, weight, xp, xi, xv, up,
+                         ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk,
+                         road, accin, wst, carry, carry_t, q, wb, aw, g)
     return _reduce(part, peak, chan, chanpk, road, accin)
 
 

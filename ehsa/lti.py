@@ -70,7 +70,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ._kernels_lti import chunks, free_corrections
+from ._kernels_lti import chunks, free_corrections, modal_power_into
 from ._validation import require_array, require_choice, require_positive
 
 __all__ = [
@@ -509,15 +509,25 @@ def _decay_horizon(mf: "ModalForm") -> float:
 
 
 def _modal_power(mf: "ModalForm", v: np.ndarray, k: int) -> np.ndarray:
-    """``Λ^k v`` in modal coordinates (binary powering of each eigenvalue)."""
-    nr, nc = mf.lam_real.size, mf.sigma.size
-    out = np.empty_like(v)
-    out[:nr] = np.array([float(lam) ** k for lam in mf.lam_real]) * v[:nr]
-    mu = np.array([_cpow(complex(a, b), k) for a, b in zip(mf.sigma, mf.omega)], dtype=complex)
-    z = mu * (v[nr : nr + nc] - 1j * v[nr + nc :])  # z = a − i b advances by σ + iω
-    out[nr : nr + nc] = z.real
-    out[nr + nc :] = -z.imag
+    """``Λ^k v`` in modal coordinates (binary powering of each eigenvalue).
+
+    Compiled (``ehsa._kernels_lti.modal_power_into``), so that the streaming
+    pass, which computes the chunks' start states as it walks, gets the same
+    bits on any machine.
+    """
+    pw, mu_r, mu_i = _modal_powers(mf, k)
+    out = np.empty(v.shape[0])
+    modal_power_into(pw, mu_r, mu_i, np.ascontiguousarray(v, dtype=float), out)
     return out
+
+
+def _modal_powers(mf: "ModalForm", k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The factors of :func:`_modal_power`: ``λ^k`` of the real modes and ``μ = (σ + iω)^k`` (real, imaginary)."""
+    pw = np.array([float(lam) ** k for lam in mf.lam_real], dtype=float)
+    mu = np.array([_cpow(complex(a, b), k) for a, b in zip(mf.sigma, mf.omega)], dtype=complex)
+    return _frozen(pw), _frozen(mu.real), _frozen(mu.imag)
+
+
 #: Rows per block inside a chunk: small enough for the block buffers to stay in
 #: L1/L2 and for OpenBLAS to treat each product as a single-thread call.
 _BLOCK = 128

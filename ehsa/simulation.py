@@ -37,6 +37,9 @@ time-series accessors raise :class:`StatesNotKeptError`. Batch jobs
 
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -668,18 +671,21 @@ class _PassSpec:
         n, m, N = plan.disc.n, plan.disc.m, plan.N
         u = plan.u
         nchunk = plan.starts.size
-        ends = np.zeros((nchunk, n))
         if plan.one_pass:
+            # the chunks' true start states are computed during the walk, from the end of the chunk before
             st_pass = plan.pass_starts
-            chunk_ends(*plan.kernel_args[:5], plan.modal, u, plan.starts, st_pass, ends, nchunk - 1, lti._BLOCK)
-            true = plan.true_starts(ends)
+            true = np.empty((nchunk, n))
+            true[0] = plan.xi0
+            pw_r, mu_r, mu_i = lti._modal_powers(plan.disc.modal, plan.L)
         else:
+            ends = np.zeros((nchunk, n))
             chunk_ends(*plan.kernel_args[:5], plan.modal, u, plan.starts, ends, ends, nchunk - 1, lti._BLOCK)
             st_pass = true = plan.true_starts(ends)
+            pw_r = mu_r = mu_i = lti._DUMMY_1D
         first_x, last_x, last = np.empty(n), np.empty(n), np.empty(n + m)
         args = self._args(x0)
-        raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, lti._BLOCK,
-                             first_x, last_x, last, weight, *args)
+        raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, pw_r, mu_r, mu_i,
+                             plan.one_pass, lti._BLOCK, first_x, last_x, last, weight, *args)
         ends = [trajectory_pass(row[None], u[k : k + 1], weight[k : k + 1], *args)
                 for row, k in ((first_x, 0), (last_x, N - 1))]
         if plan.one_pass:
@@ -879,18 +885,58 @@ class _Drive:
     meta: dict
 
 
+#: The cycles' kinematics on their time grids, most recently used last (:func:`_kinematics`).
+_KINEMATICS: OrderedDict = OrderedDict()
+#: How many (cycle, sample rate) grids :func:`_kinematics` keeps (about 29 MB each for WLTC class 3b at 500 Hz).
+_KINEMATICS_SIZE = 2
+_KINEMATICS_LOCK = threading.Lock()
+
+
+def _kinematics(cycle, sample_rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The time grid of ``cycle`` at ``sample_rate`` and its speed, position and acceleration on it, read-only.
+
+    :func:`ehsa.cycles.time_grid` and :func:`ehsa.cycles.uniform_kinematics`,
+    kept for the last :data:`_KINEMATICS_SIZE` cycles and rates: every
+    design run on one cycle (a sweep's seeds and classes, a user's loop)
+    has the same grid. The key is the cycle's content (its name and a
+    digest of its time and speed samples, which are read-only), so an equal
+    cycle loaded again finds the same arrays, and the arrays are read-only,
+    so no run changes another's: the values are those computed afresh, to
+    the bit.
+    """
+    digest = hashlib.blake2b(np.ascontiguousarray(cycle.time).tobytes(), digest_size=32)
+    digest.update(np.ascontiguousarray(cycle.speed).tobytes())
+    key = (cycle.name, float(sample_rate), digest.hexdigest())
+    with _KINEMATICS_LOCK:
+        hit = _KINEMATICS.get(key)
+        if hit is not None:
+            _KINEMATICS.move_to_end(key)
+            return hit
+    t = time_grid(cycle, sample_rate)
+    n = t.size
+    speed, position, accel = np.empty(n), np.empty(n), np.empty(n)
+    _grid_kinematics_into(cycle, t, speed, position, accel)
+    for a in (t, speed, position, accel):
+        a.setflags(write=False)
+    with _KINEMATICS_LOCK:
+        _KINEMATICS[key] = (t, speed, position, accel)
+        while len(_KINEMATICS) > _KINEMATICS_SIZE:
+            _KINEMATICS.popitem(last=False)
+    return t, speed, position, accel
+
+
 def _drive(vehicle, cycle, sample_rate, *, road_class="C", seed=0, wheel_input="physical", band=None,
            road=None) -> _Drive:
     """The time grid and inputs of :func:`simulate` (its road generated, or ``road`` checked and copied in)."""
-    t = time_grid(cycle, sample_rate)
+    t, speed, position, accel = _kinematics(cycle, sample_rate)
     n = t.size
     full = isinstance(vehicle, FullCar)
     ncorner = len(vehicle.corners)
     # inputs: road heights under each tyre, then (full car) the cycle's acceleration,
     # written in place into one (N, m) array
     u = np.empty((n, ncorner + 1 if full else ncorner))
-    speed, position = np.empty(n), np.empty(n)
-    _grid_kinematics_into(cycle, t, speed, position, u[:, ncorner] if full else np.empty(n))
+    if full:
+        u[:, ncorner] = accel
     if road is None:
         band = RoadBand() if band is None else band
         kw = dict(wheelbase=vehicle.wheelbase) if full else {}
