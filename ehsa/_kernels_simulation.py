@@ -21,7 +21,52 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
+
 from ._kernels_lti import _fma, full_steps, modal_power_into, modal_steps
+
+
+@intrinsic
+def _load_acquire(typingctx, arr, i):
+    """``arr[i]`` of an int64 array, an atomic load with acquire ordering (the pipeline's progress counters)."""
+    sig = types.int64(arr, i)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        return builder.load_atomic(ptr, ordering="acquire", align=8)
+
+    return sig, codegen
+
+
+@intrinsic
+def _store_release(typingctx, arr, i, v):
+    """``arr[i] = v`` of an int64 array, an atomic store with release ordering."""
+    sig = types.void(arr, i, v)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        builder.store_atomic(args[2], ptr, ordering="release", align=8)
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@intrinsic
+def _yield_cpu(typingctx):
+    """``sched_yield()``: a waiting task gives its core away (the machine may be shared)."""
+    sig = types.int32()
+
+    def codegen(context, builder, signature, args):
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.IntType(32), []), "sched_yield")
+        return builder.call(fn, [])
+
+    return sig, codegen
 from ._kernels_metrics import weighting_step
 
 #: Outputs per corner read by the kernel, in its row order (the drive's only where a corner needs them).
@@ -382,7 +427,8 @@ PIECE = 8192
 
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
 def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs, blk,
-             b0, b1, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last):  # pragma: no cover
+             b0, b1, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last, sync,
+             piped):  # pragma: no cover
     """Propagate blocks ``b0 .. b1 - 1`` of ``blk`` (their first samples) and write their state rows into ``ring``.
 
     The loop body of ``ehsa._kernels_lti.chunks`` and ``free_corrections``,
@@ -390,7 +436,10 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
     chunk ``c`` the state restarts from ``st0[c]``; with ``fuse`` (one-pass
     scheme) the chunk's true start state is first computed from the end of
     the previous chunk, as :meth:`ehsa.lti._Plan.true_starts` would
-    (``true[0]`` is given). ``ichunk[0]`` is the chunk being walked.
+    (``true[0]`` is given). ``ichunk[0]`` is the chunk being walked. When
+    ``piped``, a block waits for the consumer (``sync[1]``: samples
+    accumulated) to have freed its rows of the ring, and publishes the
+    samples written in ``sync[0]``.
     """
     N = u.shape[0]
     n = st.shape[0]
@@ -432,6 +481,9 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
             modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
         else:
             full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
+        if piped:
+            while _load_acquire(sync, 1) < k1 - R:
+                _yield_cpu()
         r = k0 % R
         wrap = r + nb > R
         out = tmp[:nb] if wrap else ring[r : r + nb]
@@ -461,6 +513,8 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
                 rk = (r + rr) % R
                 for j in range(n):
                     ring[rk, j] = tmp[rr, j]
+        if piped:
+            _store_release(sync, 0, k1)
 
 
 @numba.njit(cache=True, boundscheck=False, nogil=True)
@@ -477,8 +531,23 @@ def _consume(ring, R, lim, final, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt
 
 
 @numba.njit(cache=True, boundscheck=False, nogil=True)
+def _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt,
+                   ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw, sync):  # pragma: no cover
+    """Every group of ``LANES`` samples in order, each once the producer has published it (``sync[0]``)."""
+    g0 = 0
+    while g0 < N:
+        L = min(LANES, N - g0)
+        while _load_acquire(sync, 0) < g0 + L:
+            _yield_cpu()
+        accumulate(ring, g0 % R, L, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                   wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+        g0 += L
+        _store_release(sync, 1, g0)
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True, parallel=True)
 def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
-                   first_x, last_x, last, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
+                   piped, first_x, last_x, last, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
                    wr):
     """:func:`trajectory_pass` of the states :func:`ehsa.lti.propagate` would return, without storing them.
 
@@ -492,17 +561,17 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     from the end of the chunk before (``Λ^L`` as ``pw_r``, ``mu_r + i mu_i``;
     written to ``true``), so no pass of the chunks' ends comes first.
 
-    In steps, on a ring buffer of state rows (O(PIECE) memory): each step
-    propagates the next piece of about :data:`PIECE` rows (:func:`_produce`)
-    and hands the complete groups of ``LANES`` rows of the pieces before to
-    :func:`accumulate`, in order (:func:`_consume`). Each of the two walks
-    does what a single walk over a stored trajectory does, in the same
-    order, so the states and every sum are those of the stored trajectory
-    to the bit. (The two could run as a pipeline on two threads; with one
-    barrier per step that lost to a single thread on this machine when it
-    was busy: ``benchmarks/README.md``.) Writes the first and last state rows to ``first_x`` and
-    ``last_x`` and the final row ``[ξ, u]`` to ``last``; returns what
-    :func:`trajectory_pass` returns.
+    The state rows go through a ring buffer (O(PIECE) memory): the
+    propagation (:func:`_produce`) writes them, the sums (:func:`accumulate`
+    on complete groups of ``LANES`` rows) read them, each walk sequential and
+    in the order of a walk over a stored trajectory, so the states and every
+    sum are those of the stored trajectory to the bit. With ``piped`` (two
+    or more numba threads) the two walks run at once, one thread each, the
+    progress of each published to the other with atomic counters (a waiting
+    thread yields its core); otherwise they alternate, a piece of about
+    :data:`PIECE` rows at a time. Writes the first and last state rows to
+    ``first_x`` and ``last_x`` and the final row ``[ξ, u]`` to ``last``;
+    returns what :func:`trajectory_pass` returns.
     """
     N, m = u.shape
     n = HsT.shape[1]
@@ -537,13 +606,25 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     tmp = np.empty((bs, n))
     ichunk = np.zeros(1, dtype=np.int64)
     g = np.zeros(1, dtype=np.int64)
+    sync = np.zeros(2, dtype=np.int64)
+    if piped:
+        for task in numba.prange(2):
+            if task == 0:
+                _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
+                         blk, 0, nblk, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last, sync,
+                         True)
+            else:
+                _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                               wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb,
+                               aw, sync)
+        return _reduce(part, peak, chan, chanpk, road, accin)
     for step in range(npiece + 1):
         for task in range(2):
             if task == 0:
                 if step < npiece:
                     _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse,
                              bs, blk, step * per, min(nblk, (step + 1) * per), ring, R, st, zst, prev, nxt, F, S, Z,
-                             tmp, ichunk, first_x, last_x, last)
+                             tmp, ichunk, first_x, last_x, last, sync, False)
             elif step > 0:
                 _consume(ring, R, blk[min(nblk, step * per)], step == npiece, u, weight, xp, xi, xv, up,
                          ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk,

@@ -42,6 +42,7 @@ import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -114,7 +115,8 @@ class SimulationResult:
     Attributes
     ----------
     time : ndarray (N,)
-        s, uniform.
+        s, uniform. ``time``, ``speed`` and ``position`` are read-only: the
+        runs on one cycle at one rate share them.
     states : ndarray (N, n)
         State trajectory, columns ``model.state_labels`` (SI units).
     inputs : ndarray (N, m)
@@ -685,7 +687,8 @@ class _PassSpec:
         first_x, last_x, last = np.empty(n), np.empty(n), np.empty(n + m)
         args = self._args(x0)
         raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, pw_r, mu_r, mu_i,
-                             plan.one_pass, lti._BLOCK, first_x, last_x, last, weight, *args)
+                             plan.one_pass, lti._BLOCK, numba.get_num_threads() >= 2, first_x, last_x, last, weight,
+                             *args)
         ends = [trajectory_pass(row[None], u[k : k + 1], weight[k : k + 1], *args)
                 for row, k in ((first_x, 0), (last_x, N - 1))]
         if plan.one_pass:

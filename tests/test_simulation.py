@@ -425,11 +425,19 @@ def _summaries(r, seat=None):
 
 @pytest.mark.parametrize("key", list(METRIC_CASES))
 @pytest.mark.parametrize("window", [(585.0, 625.0), (600.0, 603.0)])  # the one-pass and the two-pass schemes
-def test_a_streaming_run_has_the_summaries_of_the_kept_one_to_the_bit(key, window):
+@pytest.mark.parametrize("threads", [1, 2])  # the walk on one thread, and as a pipeline of two
+def test_a_streaming_run_has_the_summaries_of_the_kept_one_to_the_bit(key, window, threads):
+    import numba
+
     cyc = load_cycle("wltc_class3b").slice(*window)
     kw = dict(seed=4, sample_rate=400.0, wheel_input="paper", seats=[(0.3, -0.2)])  # > 2 x the hydraulic mode
     kept = simulate(TWIZY_45, METRIC_CASES[key], cyc, **kw)
-    streamed = simulate(TWIZY_45, METRIC_CASES[key], cyc, keep_states=False, **kw)
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    try:
+        streamed = simulate(TWIZY_45, METRIC_CASES[key], cyc, keep_states=False, **kw)
+    finally:
+        numba.set_num_threads(before)
     assert kept.states_kept and not streamed.states_kept
     for a, b in zip(_summaries(kept, (0.3, -0.2)), _summaries(streamed, (0.3, -0.2))):
         pd.testing.assert_series_equal(a, b, check_exact=True) if isinstance(a, pd.Series) else \
@@ -468,6 +476,27 @@ def test_the_streaming_pass_of_the_full_state_recursion_equals_its_stored_trajec
         np.testing.assert_array_equal(np.asarray(streamed[k]), np.asarray(v), err_msg=k)
     np.testing.assert_array_equal(final, lti.propagate(disc, u, r.initial_state, method="loop",
                                                        return_final_state=True)[1])
+
+
+def test_the_kinematics_of_a_cycle_are_computed_once_read_only_and_as_computed_afresh():
+    from ehsa.cycles import uniform_kinematics
+    from ehsa.simulation import _KINEMATICS, _KINEMATICS_SIZE, _kinematics
+
+    cyc = load_cycle("us06").slice(100.0, 130.0)
+    first = _kinematics(cyc, 250.0)
+    again = _kinematics(load_cycle("us06").slice(100.0, 130.0), 250.0)  # an equal cycle, loaded again
+    assert all(a is b for a, b in zip(first, again))
+    for cached, fresh in zip(first, uniform_kinematics(cyc, 250.0)):
+        assert not cached.flags.writeable
+        np.testing.assert_array_equal(cached, fresh)
+    other = _kinematics(cyc, 200.0)
+    assert other[0].size != first[0].size
+    for rate in (300.0, 350.0, 400.0):
+        _kinematics(cyc, rate)
+    assert len(_KINEMATICS) == _KINEMATICS_SIZE  # bounded
+    r = simulate(TWIZY_45, PAPER_DESIGNS["ball_screw"], cyc, seed=2, sample_rate=250.0)
+    with pytest.raises(ValueError, match="read-only"):
+        r.speed[0] = 1.0
 
 
 def test_a_streaming_run_keeps_no_time_series_and_says_so():
