@@ -667,7 +667,8 @@ def _peaks(pk, L, scales, xr, xa):
 
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
 def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
-                  wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a, d_r, d_a):
+                  wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a, d_r, d_a, amode,
+                  awa):
     """The moments behind every sum of :func:`accumulate_rows` for runs whose rows are ``s y_r + y_a``.
 
     Every sum of a product of two outputs is, for the run of scale ``s``,
@@ -682,6 +683,9 @@ def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, 
     and a_w⁴. The weighting filter runs once on each part (``wst_r``,
     ``wst_a``): W_k is linear. ``car_t`` (nc, 5): the last sample's
     ``f_r, f_a, z_r, z_a, road_r`` of the audit; ``d_r``, ``d_a``: buffers.
+    ``amode`` 1: the weighted accelerations of the ``a`` part are also
+    written to ``awa`` (nacc, LANES); 2: they are read from it (the filter
+    of the ``a`` part does not run).
     """
     nc = lay[0]
     ng = lay[1]
@@ -740,13 +744,20 @@ def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, 
         _peaks(cpk[:, ch], L, scales, ar, aa)
         weighted_block(ar, y_r[row + 1], y_r[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_r[ch], car_r[ch], q,
                        wb, aw_r)
-        weighted_block(aa, y_a[row + 1], y_a[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_a[ch], car_a[ch], q,
-                       wb, aw_a)
+        if amode == 2:
+            awz = awa[ch]
+        else:
+            weighted_block(aa, y_a[row + 1], y_a[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_a[ch], car_a[ch],
+                           q, wb, aw_a)
+            awz = aw_a
+            if amode == 1:
+                for kk in range(L):
+                    awa[ch, kk] = aw_a[kk]
         c3, c4, c5, c6, c7, c8, c9, c10 = (cm[ch, 3], cm[ch, 4], cm[ch, 5], cm[ch, 6], cm[ch, 7], cm[ch, 8],
                                            cm[ch, 9], cm[ch, 10])
         for kk in range(L):
             x = aw_r[kk]
-            z = aw_a[kk]
+            z = awz[kk]
             x2 = x * x
             z2 = z * z
             c3[kk] += x2
@@ -802,7 +813,7 @@ def _lane_sums(a):
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
 def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_a, scales, bs, rows_r, rows_a,
                     last_r, last_a, weight, xp, xi, xv, up, ui, uv, s0_r, s0_a, lay, dt, acoef, kt, wl, ws, wo, wf,
-                    wc, wr):
+                    wc, wr, amode, ya_store, awa_store):
     """The pass of several runs whose inputs are ``scales[c] u_r + u_a``, from two propagations.
 
     The model is linear: the states of run ``c`` are ``scales[c] x_r + x_a``,
@@ -816,6 +827,13 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
     ``[ξ, u]`` to ``last_r``, ``last_a``. Returns the moments, lane-summed:
     ``mom`` (3, nsum), ``cm`` (nacc, 11), ``rw`` (2, nc), ``ain`` (2,), and
     the peaks ``pk`` (nruns, nc) and ``cpk`` (nruns, nacc).
+
+    The ``a`` part does not depend on the road: ``amode`` 1 also keeps its
+    rows and weighted accelerations, group by group, in ``ya_store``
+    (ngroups, nq, LANES) and ``awa_store`` (ngroups, nacc, LANES); ``amode``
+    2 reads them from there instead of propagating ``u_a`` (``rows_a`` and
+    ``last_a`` are then left as given) — the same numbers, so the same bits,
+    for the other roads of one cycle. ``amode`` 0: neither.
     """
     N, m = u_r.shape
     n = HsT.shape[1]
@@ -852,7 +870,7 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
     for k0 in range(0, N, bs):
         k1 = min(N, k0 + bs)
         nb = k1 - k0
-        for which in range(2):
+        for which in range(1 if amode == 2 else 2):
             u = u_r if which == 0 else u_a
             st = st_r if which == 0 else st_a
             S = S_r if which == 0 else S_a
@@ -865,28 +883,44 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
             np.dot(S[:nb], MyT, stage[nst : nst + nb])
         if k0 == 0:
             rows_r[0] = stage_r[0]
-            rows_a[0] = stage_a[0]
+            if amode != 2:
+                rows_a[0] = stage_a[0]
         if k1 == N:
             last_r[:] = S_r[nb - 1]
-            last_a[:] = S_a[nb - 1]
             rows_r[1] = stage_r[nst + nb - 1]
-            rows_a[1] = stage_a[nst + nb - 1]
+            if amode != 2:
+                last_a[:] = S_a[nb - 1]
+                rows_a[1] = stage_a[nst + nb - 1]
         nst += nb
         off = 0
         while nst - off > 0 and (nst - off >= LANES or k1 == N):
             L = min(LANES, nst - off)
             block_outputs(stage_r, off, L, u_r, g0, xp, xi, xv, up, ui, uv, xt, ut_r, y_r)
-            block_outputs(stage_a, off, L, u_a, g0, xp, xi, xv, up, ui, uv, xt, ut_a, y_a)
-            moments_block(y_r, y_a, ut_r, ut_a, L, g0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo,
+            gi = g0 // LANES
+            if amode == 2:
+                ya = ya_store[gi]
+                for s_ in range(m):
+                    for kk in range(L):
+                        ut_a[s_, kk] = u_a[g0 + kk, s_]
+            else:
+                block_outputs(stage_a, off, L, u_a, g0, xp, xi, xv, up, ui, uv, xt, ut_a, y_a)
+                ya = y_a
+                if amode == 1:
+                    for r_ in range(nq):
+                        for kk in range(L):
+                            ya_store[gi, r_, kk] = y_a[r_, kk]
+            awg = awa_store[gi] if amode != 0 else awa_store[0]
+            moments_block(y_r, ya, ut_r, ut_a, L, g0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo,
                           wf, wc, wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a,
-                          d_r, d_a)
+                          d_r, d_a, amode, awg)
             off += L
             g0 += L
         if off:
             for r in range(nst - off):
                 for j in range(n):
                     stage_r[r, j] = stage_r[off + r, j]
-                    stage_a[r, j] = stage_a[off + r, j]
+                    if amode != 2:
+                        stage_a[r, j] = stage_a[off + r, j]
             nst -= off
     peaks = np.zeros((ncls, nc))
     cpeaks = np.zeros((ncls, nacc))

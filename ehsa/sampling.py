@@ -99,6 +99,10 @@ _OVERHEAD_PER_SAMPLE = 16
 #: Bytes per sample of the metrics' compiled pass (mean powers, ride metrics, energy audit): the moving-time
 #: weights (measured 9); its buffers are of a fixed size, whatever the run's length.
 _METRICS_PER_SAMPLE = 16
+#: Groups (a cycle, seed and convention, every class) whose inputs :func:`ehsa.sweep.run_batch` holds at once
+#: when it superposes the classes, sharing each design's response to the cycle's accelerations (about 36 MB of
+#: inputs each for WLTC class 3b at 500 Hz).
+_GROUPS_AT_ONCE = 5
 
 
 def fastest_mode(model) -> float:
@@ -180,7 +184,10 @@ def memory_estimate(model, cycle, sample_rate: float, wheel_input: str = "physic
         Streaming runs of several road classes from one pair of
         propagations (:func:`ehsa.sweep.run_batch` with
         ``superpose_classes``): the inputs split in two, ``8 m`` bytes per
-        sample more.
+        sample more; and what such a batch holds besides, the inputs of the
+        other groups it runs together (``_GROUPS_AT_ONCE``) and
+        one design's response to the accelerations alone (its pass rows and
+        weighted accelerations).
     """
     from .road import _DX_PER_SHORTEST_WAVELENGTH, RoadBand
 
@@ -197,6 +204,10 @@ def memory_estimate(model, cycle, sample_rate: float, wheel_input: str = "physic
         points = (cycle.total_distance + 5.0) * band.n_max / _DX_PER_SHORTEST_WAVELENGTH
         profiles = int(_PHYSICAL_ROAD_PER_POINT * points)
     run = series + states
+    if superposed:
+        nc = len(model.corners)
+        rows = 8 * nc + 1 + 3 + 1  # the pass's rows at most (ehsa.simulation._PassSpec), the weighted acceleration
+        run += _KEPT_PER_SAMPLE_VALUE * ((_GROUPS_AT_ONCE - 1) * m + rows) * n
     if not keep_states or metrics:
         run += _METRICS_PER_SAMPLE * n  # the pass's per-sample weights, during (streaming) or after the run
     return int(max(run, road) + profiles + _OVERHEAD_PER_SAMPLE * n)

@@ -48,7 +48,7 @@ import pandas as pd
 
 from . import lti
 from ._kernels_lti import chunk_ends
-from ._kernels_simulation import LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, streaming_pass, superposed_pass, \
+from ._kernels_simulation import LANES, LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, streaming_pass, superposed_pass, \
     trajectory_pass
 from ._validation import require_bool, require_choice, require_rate
 from .cycles import MOVING_SPEED, _grid_kinematics_into, time_grid
@@ -1018,7 +1018,8 @@ def _split_inputs(drive: _Drive) -> np.ndarray:
     return u_a
 
 
-def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels) -> list[SimulationResult]:
+def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels,
+                accel_part: dict | None = None) -> list[SimulationResult]:
     """Streaming runs of ``prep.model`` on the road of ``drive`` scaled by each of ``scales``, from two propagations.
 
     ``drive.u`` holds the road alone and ``u_a`` the cycle's accelerations
@@ -1030,6 +1031,12 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels)
     alone (``ehsa._kernels_simulation.superposed_pass``). Each run's
     summaries equal those of its own simulation to rounding (1e-13
     relative); ``labels`` name each run's road class in its ``meta``.
+
+    ``accel_part``, a dict kept by the caller for one model and cycle: the
+    response to the accelerations alone does not depend on the road, so the
+    first call stores its pass rows there and the next ones, on other roads
+    of the cycle, read them instead of propagating ``u_a`` again (checked
+    to be the same ``u_a``); the results are the same bits.
     """
     model, disc, spec = prep.model, prep.disc, prep.spec
     scales = np.ascontiguousarray(scales, dtype=float)
@@ -1046,9 +1053,22 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels)
     rows_r, rows_a = np.empty((2, n)), np.empty((2, n))
     last_r, last_a = np.empty(n + m), np.empty(n + m)
     weight = (drive.speed > MOVING_SPEED).astype(float)
+    nq, nacc = spec.C.shape[0], int(spec.lay[2])
+    stored = accel_part is not None and "rows" in accel_part and np.array_equal(accel_part["u_a"], u_a)
+    if stored:
+        amode, ya, awa = 2, accel_part["rows"], accel_part["weighted"]
+        rows_a[:], last_a[:] = accel_part["rows_a"], accel_part["last_a"]
+    elif accel_part is not None:
+        ngroup = -(-N // LANES)
+        amode, ya, awa = 1, np.empty((ngroup, nq, LANES)), np.empty((ngroup, nacc, LANES))
+    else:
+        amode, ya, awa = 0, np.zeros((1, nq, LANES)), np.zeros((1, nacc, LANES))
     mom, cm, rw, ain, peaks, cpeaks = superposed_pass(
         *plan_r.kernel_args[:7], plan_r.u, plan_a.u, plan_r.xi0, plan_a.xi0, scales, lti._BLOCK, rows_r, rows_a,
-        last_r, last_a, weight, *args[:6], s0_r, s0_a, *args[7:])
+        last_r, last_a, weight, *args[:6], s0_r, s0_a, *args[7:], amode, ya, awa)
+    if amode == 1:
+        accel_part.clear()
+        accel_part.update(u_a=u_a.copy(), rows=ya, weighted=awa, rows_a=rows_a.copy(), last_a=last_a.copy())
     final_r, final_a = last_r @ plan_r.km.MxT, last_a @ plan_a.km.MxT
     distance = float(drive.position[-1] - drive.position[0])
     out = []

@@ -70,7 +70,7 @@ from ._validation import require_choice, require_positive
 from .model import assemble
 from .powers import POWER_COLUMNS, POWER_TERMS
 from .road import ROAD_CLASSES, WHEEL_INPUTS, RoadBand, road_class as _road_class
-from .sampling import check_sampling
+from .sampling import _GROUPS_AT_ONCE, check_sampling
 from .simulation import DEFAULT_SAMPLE_RATE, _drive, _prepare, _run, _run_scaled, _split_inputs
 
 __all__ = [
@@ -361,53 +361,74 @@ def run_batch(
         key = (point.cycle, point.seed, point.wheel_input) if superpose_classes else point
         groups.setdefault(key, []).append(point)
     results = {}  # point -> design name -> (powers, ride metrics)
+    # with the classes superposed, the groups of one cycle are run in batches of a few, design by design: the
+    # response to the cycle's accelerations alone is the same on every road, so each design computes it once per
+    # batch (``_run_scaled``'s ``accel_part``)
+    batches = []
     for members in groups.values():
-        first = members[0]
-        cycle = cycles[first.cycle]
-        for name, prep in prepared.items():
-            if (name, first.cycle, first.wheel_input) not in checked:
-                check_sampling(prep.model, cycle, float(sample_rate), first.wheel_input, band=band,
-                               road_given=roads is not None, keep_states=False)
-                checked.add((name, first.cycle, first.wheel_input))
-        # the inputs (time grid, kinematics, road), built once and shared by the designs
-        drive = _drive(vehicle, cycle, float(sample_rate), road_class=first.road_class, seed=first.seed,
-                       wheel_input=first.wheel_input, band=band,
-                       road=None if roads is None else np.asarray(roads(first), dtype=float))
-        ref = _road_class(first.road_class).gd_n0
-        scales = [math.sqrt(_road_class(p.road_class).gd_n0 / ref) for p in members]
-        u_a = _split_inputs(drive) if superpose_classes else None
-        for point in members:
-            results[point] = {}
+        last = batches[-1] if batches else None
+        if (superpose_classes and last is not None and len(last) < _GROUPS_AT_ONCE
+                and last[0][0].cycle == members[0].cycle):
+            last.append(members)
+        else:
+            batches.append([members])
+    for batch in batches:
+        inputs = []
+        for members in batch:
+            first = members[0]
+            cycle = cycles[first.cycle]
+            for name, prep in prepared.items():
+                if (name, first.cycle, first.wheel_input) not in checked:
+                    check_sampling(prep.model, cycle, float(sample_rate), first.wheel_input, band=band,
+                                   road_given=roads is not None, keep_states=False)
+                    checked.add((name, first.cycle, first.wheel_input))
+            # the inputs (time grid, kinematics, road), built once and shared by the designs
+            drive = _drive(vehicle, cycle, float(sample_rate), road_class=first.road_class, seed=first.seed,
+                           wheel_input=first.wheel_input, band=band,
+                           road=None if roads is None else np.asarray(roads(first), dtype=float))
+            ref = _road_class(first.road_class).gd_n0
+            scales = [math.sqrt(_road_class(p.road_class).gd_n0 / ref) for p in members]
+            u_a = _split_inputs(drive) if superpose_classes else None
+            if u_a is not None and inputs and np.array_equal(inputs[0][2], u_a):
+                u_a = inputs[0][2]  # the same accelerations: one array for the batch
+            inputs.append((members, drive, u_a, scales))
+            for point in members:
+                results[point] = {}
         for name in designs:
             if twin[name] != name:
                 continue
-            if superpose_classes:
-                runs = _run_scaled(prepared[name], drive, u_a, scales, [p.road_class for p in members])
-            else:
-                runs = [_run(prepared[name], drive, keep_states=False, seats=seats)]
-            for point, r in zip(members, runs):
-                corners = r.corners
-                mp = r.mean_powers()[list(POWER_COLUMNS)].to_numpy()
-                if metrics == "full":
-                    rm = r.ride_metrics(seat=seat).to_dict()
-                    rm["energy_audit_relative_residual"] = float(r.energy_audit()["relative_residual"])
+            accel_part = {}
+            for members, drive, u_a, scales in inputs:
+                if superpose_classes:
+                    runs = _run_scaled(prepared[name], drive, u_a, scales, [p.road_class for p in members],
+                                       accel_part=accel_part)
                 else:
-                    rm = r.ride_metrics().drop("cog_vdv").to_dict()
-                rm["distance_km"] = r.distance / 1000.0
-                rm["samples"] = r.n_samples
-                results[point][name] = (mp, rm)
-        for point in members:
-            for name in designs:
-                keys = {**point.keys(), "design": name}
-                mp, rm = results[point][twin[name]]
-                sims.append(keys)
-                powers.append(mp)
-                ride.append({**keys, **rm})
-                done += 1
-                if progress is not None:
-                    note = "" if twin[name] == name else f" (the device of {twin[name]}: not simulated again)"
-                    progress(done, total, f"{point.cycle} {point.road_class} {point.wheel_input} seed {point.seed} "
-                                          f"{name}: {mp[:, 0].sum():.2f} W{note}")
+                    runs = [_run(prepared[name], drive, keep_states=False, seats=seats)]
+                for point, r in zip(members, runs):
+                    corners = r.corners
+                    mp = r.mean_powers()[list(POWER_COLUMNS)].to_numpy()
+                    if metrics == "full":
+                        rm = r.ride_metrics(seat=seat).to_dict()
+                        rm["energy_audit_relative_residual"] = float(r.energy_audit()["relative_residual"])
+                    else:
+                        rm = r.ride_metrics().drop("cog_vdv").to_dict()
+                    rm["distance_km"] = r.distance / 1000.0
+                    rm["samples"] = r.n_samples
+                    results[point][name] = (mp, rm)
+        del inputs
+        for members in batch:
+            for point in members:
+                for name in designs:
+                    keys = {**point.keys(), "design": name}
+                    mp, rm = results[point][twin[name]]
+                    sims.append(keys)
+                    powers.append(mp)
+                    ride.append({**keys, **rm})
+                    done += 1
+                    if progress is not None:
+                        note = "" if twin[name] == name else f" (the device of {twin[name]}: not simulated again)"
+                        progress(done, total, f"{point.cycle} {point.road_class} {point.wheel_input} seed "
+                                              f"{point.seed} {name}: {mp[:, 0].sum():.2f} W{note}")
     # the tables in the order of the points, whatever the grouping
     order = {point: k for k, point in enumerate(points)}
     rank = sorted(range(len(sims)), key=lambda i: (order[SweepPoint(sims[i]["cycle"], sims[i]["road_class"],

@@ -261,6 +261,26 @@ def test_classes_superposed_from_two_propagations_equal_their_own_simulations(wi
                                    alone.ride["energy_audit_relative_residual"], rtol=1e-6, atol=1e-12)
 
 
+@pytest.mark.parametrize("pitch", [True, False])
+def test_the_roads_of_a_batch_share_each_designs_response_to_the_accelerations_to_the_bit(window, pitch):
+    # superposed, the seeds and conventions of one cycle run together: each design's response to the cycle's
+    # accelerations (the same on every road) is computed once and read back; each group run on its own
+    # computes it afresh
+    import ehsa.sampling
+
+    designs = {"cable_drive": PAPER_DESIGNS["cable_drive"], "baseline": ViscousDamper(1500.0)}
+    points = sweep_points(["w"], ["B", "D"], [0, 1, 2], ["physical", "paper"])
+    kw = dict(sample_rate=250.0, pitch_from_acceleration=pitch, superpose_classes=True)
+    together = run_batch(designs, TWIZY_45, window, points, **kw)
+    assert ehsa.sampling._GROUPS_AT_ONCE < 6  # so the six groups make two batches
+    for conv in ("physical", "paper"):
+        for seed in (0, 1, 2):
+            alone = run_batch(designs, TWIZY_45, window, sweep_points(["w"], ["B", "D"], [seed], [conv]), **kw)
+            for got, want in ((together.per_corner, alone.per_corner), (together.ride, alone.ride)):
+                sel = got[(got["seed"] == seed) & (got["wheel_input"] == conv)].reset_index(drop=True)
+                pd.testing.assert_frame_equal(sel, want.reset_index(drop=True), check_exact=True)
+
+
 def test_superposed_classes_need_generated_roads(window):
     with pytest.raises(ValueError, match="superpose_classes scales each point's generated road"):
         run_batch(DESIGNS, TWIZY_45, window, sweep_points(["w"], ["C"], [0], ["paper"]), superpose_classes=True,
