@@ -440,12 +440,16 @@ def test_nonlinear_bits_do_not_depend_on_what_a_process_compiled_before(tmp_path
     import subprocess
     import sys
 
+    # side by side: each process spends most of its time compiling, on one core
+    procs = [subprocess.Popen([sys.executable, "-c", _HISTORY_RUN, order], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True,
+                              env=dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / f"cache{k}")))
+             for k, order in enumerate(("plain", "callees-first"))]
     digests = []
-    for k, order in enumerate(("plain", "callees-first")):
-        env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / f"cache{k}"))
-        out = subprocess.run([sys.executable, "-c", _HISTORY_RUN, order], capture_output=True, text=True,
-                             check=True, timeout=600, env=env)
-        digests.append(out.stdout.strip().splitlines()[-1])
+    for p in procs:
+        out, err = p.communicate(timeout=600)
+        assert p.returncode == 0, err
+        digests.append(out.strip().splitlines()[-1])
     assert digests[0] == digests[1]
 
 
