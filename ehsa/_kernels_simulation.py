@@ -20,25 +20,54 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+
 from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ._kernels_lti import full_steps, modal_steps
-from ._kernels_metrics import weighting_step
+from ._kernels_lti import _fma, full_steps, modal_power_into, modal_steps
+
 
 @intrinsic
-def _fma(typingctx, a, b, c):
-    """``a * b + c`` rounded once (LLVM's ``llvm.fma.f64``), for float64 ``a``, ``b``, ``c``."""
-    sig = types.float64(types.float64, types.float64, types.float64)
+def _load_acquire(typingctx, arr, i):
+    """``arr[i]`` of an int64 array, an atomic load with acquire ordering (the pipeline's progress counters)."""
+    sig = types.int64(arr, i)
 
     def codegen(context, builder, signature, args):
-        f64 = ir.DoubleType()
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(f64, [f64, f64, f64]), "llvm.fma.f64")
-        return builder.call(fn, args)
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        return builder.load_atomic(ptr, ordering="acquire", align=8)
 
     return sig, codegen
 
+
+@intrinsic
+def _store_release(typingctx, arr, i, v):
+    """``arr[i] = v`` of an int64 array, an atomic store with release ordering."""
+    sig = types.void(arr, i, v)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        builder.store_atomic(args[2], ptr, ordering="release", align=8)
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@intrinsic
+def _yield_cpu(typingctx):
+    """``sched_yield()``: a waiting task gives its core away (the machine may be shared)."""
+    sig = types.int32()
+
+    def codegen(context, builder, signature, args):
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.IntType(32), []), "sched_yield")
+        return builder.call(fn, [])
+
+    return sig, codegen
+from ._kernels_metrics import weighting_step
 
 #: Outputs per corner read by the kernel, in its row order (the drive's only where a corner needs them).
 PASS_OUTPUTS = ("current", "strut_velocity", "device_force", "tire_force", "strut_displacement",
@@ -392,9 +421,134 @@ def trajectory_pass(x, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt
     return _reduce(part, peak, chan, chanpk, road, accin)
 
 
+#: Rows per step of :func:`streaming_pass`'s pipeline (whole blocks of the propagation, about this many).
+PIECE = 8192
+
+
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
-def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, bs, first_x, last_x, last,
-                   weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr):
+def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs, blk,
+             b0, b1, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last, sync,
+             piped):  # pragma: no cover
+    """Propagate blocks ``b0 .. b1 - 1`` of ``blk`` (their first samples) and write their state rows into ``ring``.
+
+    The loop body of ``ehsa._kernels_lti.chunks`` and ``free_corrections``,
+    block by block: row ``k`` goes to ``ring[k % R]``. At the first block of
+    chunk ``c`` the state restarts from ``st0[c]``; with ``fuse`` (one-pass
+    scheme) the chunk's true start state is first computed from the end of
+    the previous chunk, as :meth:`ehsa.lti._Plan.true_starts` would
+    (``true[0]`` is given). ``ichunk[0]`` is the chunk being walked. When
+    ``piped``, a block waits for the consumer (``sync[1]``: samples
+    accumulated) to have freed its rows of the ring, and publishes the
+    samples written in ``sync[0]``.
+    """
+    N = u.shape[0]
+    n = st.shape[0]
+    nchunk = starts.shape[0]
+    nr = lam_r.shape[0]
+    npair = sig.shape[0]
+    MyT_xi = MyT[:n]
+    for b in range(b0, b1):
+        k0 = blk[b]
+        c = ichunk[0]
+        if c + 1 < nchunk and k0 == starts[c + 1]:
+            c += 1
+            ichunk[0] = c
+            if fuse:
+                if c == 1:
+                    for j in range(n):
+                        prev[j] = 0.0
+                else:
+                    for j in range(n):
+                        prev[j] = true[c - 1, j]
+                tc = true[c]
+                modal_power_into(pw_r, mu_r, mu_i, prev, tc)
+                for j in range(n):
+                    tc[j] = tc[j] + st[j]
+            for j in range(n):
+                st[j] = st0[c, j]
+                zst[j] = true[c, j]
+        elif k0 == 0:
+            for j in range(n):
+                st[j] = st0[0, j]
+                zst[j] = true[0, j]
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        zend = min(lo + H, hi) if (H > 0 and c >= 1) else lo
+        k1 = min(hi, k0 + bs)
+        nb = k1 - k0
+        np.dot(u[k0:k1], HsT, F[:nb])
+        if modal:
+            modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
+        else:
+            full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
+        if piped:
+            while _load_acquire(sync, 1) < k1 - R:
+                _yield_cpu()
+        r = k0 % R
+        wrap = r + nb > R
+        out = tmp[:nb] if wrap else ring[r : r + nb]
+        np.dot(S[:nb], MyT, out)
+        if k0 < zend:
+            nz = min(k1, zend) - k0
+            for rr in range(nz):
+                for j in range(n):
+                    Z[rr, j] = zst[j]
+                for j in range(nr):
+                    zst[j] = lam_r[j] * zst[j]
+                for p in range(npair):
+                    ia = nr + p
+                    ib = nr + npair + p
+                    a = zst[ia]
+                    bb = zst[ib]
+                    zst[ia] = sig[p] * a + om[p] * bb
+                    zst[ib] = sig[p] * bb - om[p] * a
+            out[:nz] += np.dot(Z[:nz], MyT_xi)
+        if k0 == 0:
+            first_x[:] = out[0]
+        if k1 == N:
+            last[:] = S[nb - 1]
+            last_x[:] = out[nb - 1]
+        if wrap:
+            for rr in range(nb):
+                rk = (r + rr) % R
+                for j in range(n):
+                    ring[rk, j] = tmp[rr, j]
+        if piped:
+            _store_release(sync, 0, k1)
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def _consume(ring, R, lim, final, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
+             wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw, g):  # pragma: no cover
+    """Accumulate the complete groups of ``LANES`` samples from ``g[0]`` below ``lim`` (all of them if ``final``)."""
+    g0 = g[0]
+    while g0 + LANES <= lim or (final and g0 < lim):
+        L = min(LANES, lim - g0)
+        accumulate(ring, g0 % R, L, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                   wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+        g0 += L
+    g[0] = g0
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True)
+def _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt,
+                   ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw, sync):  # pragma: no cover
+    """Every group of ``LANES`` samples in order, each once the producer has published it (``sync[0]``)."""
+    g0 = 0
+    while g0 < N:
+        L = min(LANES, N - g0)
+        while _load_acquire(sync, 0) < g0 + L:
+            _yield_cpu()
+        accumulate(ring, g0 % R, L, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                   wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+        g0 += L
+        _store_release(sync, 1, g0)
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True, parallel=True)
+def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
+                   piped, first_x, last_x, last, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
+                   wr):
     """:func:`trajectory_pass` of the states :func:`ehsa.lti.propagate` would return, without storing them.
 
     Walks the chunks of the propagation's plan (``ehsa.lti._Plan``) in order,
@@ -402,12 +556,22 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     uses, with its kernels and products: chunk ``c`` from ``st0[c]``, then,
     when ``H > 0`` (one-pass scheme), the free response of its true start
     state ``true[c]`` added to its first ``H`` rows as
-    ``ehsa._kernels_lti.free_corrections`` adds it. The state rows of a block
-    go to a small buffer, whose complete groups of ``LANES`` samples are
-    handed to :func:`accumulate` in order. So the states, and every sum, are
-    those of the stored trajectory to the bit, in O(bs) memory. Writes the
-    first and last state rows to ``first_x`` and ``last_x`` and the final
-    row ``[ξ, u]`` to ``last``; returns what :func:`trajectory_pass` returns.
+    ``ehsa._kernels_lti.free_corrections`` adds it. With ``fuse`` (one-pass
+    scheme) the true start states of chunks ``1 ..`` are computed on the way,
+    from the end of the chunk before (``Λ^L`` as ``pw_r``, ``mu_r + i mu_i``;
+    written to ``true``), so no pass of the chunks' ends comes first.
+
+    The state rows go through a ring buffer (O(PIECE) memory): the
+    propagation (:func:`_produce`) writes them, the sums (:func:`accumulate`
+    on complete groups of ``LANES`` rows) read them, each walk sequential and
+    in the order of a walk over a stored trajectory, so the states and every
+    sum are those of the stored trajectory to the bit. With ``piped`` (two
+    or more numba threads) the two walks run at once, one thread each, the
+    progress of each published to the other with atomic counters (a waiting
+    thread yields its core); otherwise they alternate, a piece of about
+    :data:`PIECE` rows at a time. Writes the first and last state rows to
+    ``first_x`` and ``last_x`` and the final row ``[ξ, u]`` to ``last``;
+    returns what :func:`trajectory_pass` returns.
     """
     N, m = u.shape
     n = HsT.shape[1]
@@ -416,68 +580,55 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     nsum = 2 * len(PASS_PRODUCTS) * nc + 2 * nc
     xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw = _buffers(
         n, m, xp.shape[0] - 1, nsum, nc, lay[2], wc.shape[0])
-    stage = np.empty((bs + LANES, n))
+    # the blocks of every chunk (their first samples), and the pieces: runs of whole blocks of >= PIECE rows
+    nblk = 0
+    for c in range(nchunk):
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        nblk += (hi - lo + bs - 1) // bs
+    blk = np.empty(nblk + 1, dtype=np.int64)
+    i = 0
+    for c in range(nchunk):
+        lo = starts[c]
+        hi = starts[c + 1] if c + 1 < nchunk else N
+        for k0 in range(lo, hi, bs):
+            blk[i] = k0
+            i += 1
+    blk[nblk] = N
+    per = max(1, PIECE // bs)
+    npiece = (nblk + per - 1) // per
+    R = ((2 * (per * bs) + 2 * LANES + LANES - 1) // LANES) * LANES
+    ring = np.empty((R, n))
+    st, zst, prev, nxt = np.zeros(n), np.zeros(n), np.zeros(n), np.empty(n)
     F = np.empty((bs, n))
     S = np.empty((bs, n + m))
     Z = np.empty((bs, n))
-    nxt = np.empty(n)
-    MyT_xi = MyT[:n]
-    nr = lam_r.shape[0]
-    npair = sig.shape[0]
-    nst = 0  # rows waiting in the stage buffer: samples g0 .. g0 + nst - 1
-    g0 = 0
-    for c in range(nchunk):
-        st = st0[c].copy()
-        lo = starts[c]
-        hi = starts[c + 1] if c + 1 < nchunk else N
-        zend = min(lo + H, hi) if (H > 0 and c >= 1) else lo
-        zst = true[c].copy()
-        for k0 in range(lo, hi, bs):
-            k1 = min(hi, k0 + bs)
-            nb = k1 - k0
-            np.dot(u[k0:k1], HsT, F[:nb])
-            if modal:
-                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
+    tmp = np.empty((bs, n))
+    ichunk = np.zeros(1, dtype=np.int64)
+    g = np.zeros(1, dtype=np.int64)
+    sync = np.zeros(2, dtype=np.int64)
+    if piped:
+        for task in numba.prange(2):
+            if task == 0:
+                _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
+                         blk, 0, nblk, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last, sync,
+                         True)
             else:
-                full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
-            out = stage[nst : nst + nb]
-            np.dot(S[:nb], MyT, out)
-            if k0 < zend:
-                nz = min(k1, zend) - k0
-                for r in range(nz):
-                    for j in range(n):
-                        Z[r, j] = zst[j]
-                    for j in range(nr):
-                        zst[j] = lam_r[j] * zst[j]
-                    for p in range(npair):
-                        ia = nr + p
-                        ib = nr + npair + p
-                        a = zst[ia]
-                        b = zst[ib]
-                        zst[ia] = sig[p] * a + om[p] * b
-                        zst[ib] = sig[p] * b - om[p] * a
-                out[:nz] += np.dot(Z[:nz], MyT_xi)
-            if k0 == 0:
-                first_x[:] = out[0]
-            if k1 == N:
-                last[:] = S[nb - 1]
-                last_x[:] = out[nb - 1]
-            nst += nb
-            off = 0
-            while nst - off >= LANES:
-                accumulate(stage, off, LANES, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws,
-                           wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q,
-                           wb, aw)
-                off += LANES
-                g0 += LANES
-            if off:
-                for r in range(nst - off):
-                    for j in range(n):
-                        stage[r, j] = stage[off + r, j]
-                nst -= off
-    if nst:
-        accumulate(stage, 0, nst, u, g0, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
-                   wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw)
+                _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
+                               wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb,
+                               aw, sync)
+        return _reduce(part, peak, chan, chanpk, road, accin)
+    for step in range(npiece + 1):
+        for task in range(2):
+            if task == 0:
+                if step < npiece:
+                    _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse,
+                             bs, blk, step * per, min(nblk, (step + 1) * per), ring, R, st, zst, prev, nxt, F, S, Z,
+                             tmp, ichunk, first_x, last_x, last, sync, False)
+            elif step > 0:
+                _consume(ring, R, blk[min(nblk, step * per)], step == npiece, u, weight, xp, xi, xv, up,
+                         ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk,
+                         road, accin, wst, carry, carry_t, q, wb, aw, g)
     return _reduce(part, peak, chan, chanpk, road, accin)
 
 
@@ -516,7 +667,8 @@ def _peaks(pk, L, scales, xr, xa):
 
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
 def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo, wf, wc,
-                  wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a, d_r, d_a):
+                  wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a, d_r, d_a, amode,
+                  awa):
     """The moments behind every sum of :func:`accumulate_rows` for runs whose rows are ``s y_r + y_a``.
 
     Every sum of a product of two outputs is, for the run of scale ``s``,
@@ -531,6 +683,9 @@ def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, 
     and a_w⁴. The weighting filter runs once on each part (``wst_r``,
     ``wst_a``): W_k is linear. ``car_t`` (nc, 5): the last sample's
     ``f_r, f_a, z_r, z_a, road_r`` of the audit; ``d_r``, ``d_a``: buffers.
+    ``amode`` 1: the weighted accelerations of the ``a`` part are also
+    written to ``awa`` (nacc, LANES); 2: they are read from it (the filter
+    of the ``a`` part does not run).
     """
     nc = lay[0]
     ng = lay[1]
@@ -589,13 +744,20 @@ def moments_block(y_r, y_a, ut_r, ut_a, L, k0, weight, s0_r, s0_a, scales, lay, 
         _peaks(cpk[:, ch], L, scales, ar, aa)
         weighted_block(ar, y_r[row + 1], y_r[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_r[ch], car_r[ch], q,
                        wb, aw_r)
-        weighted_block(aa, y_a[row + 1], y_a[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_a[ch], car_a[ch], q,
-                       wb, aw_a)
+        if amode == 2:
+            awz = awa[ch]
+        else:
+            weighted_block(aa, y_a[row + 1], y_a[row + 2], L, k0, dt, wl, ws, wo, wf, wc, wr, wst_a[ch], car_a[ch],
+                           q, wb, aw_a)
+            awz = aw_a
+            if amode == 1:
+                for kk in range(L):
+                    awa[ch, kk] = aw_a[kk]
         c3, c4, c5, c6, c7, c8, c9, c10 = (cm[ch, 3], cm[ch, 4], cm[ch, 5], cm[ch, 6], cm[ch, 7], cm[ch, 8],
                                            cm[ch, 9], cm[ch, 10])
         for kk in range(L):
             x = aw_r[kk]
-            z = aw_a[kk]
+            z = awz[kk]
             x2 = x * x
             z2 = z * z
             c3[kk] += x2
@@ -651,7 +813,7 @@ def _lane_sums(a):
 @numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True)
 def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_a, scales, bs, rows_r, rows_a,
                     last_r, last_a, weight, xp, xi, xv, up, ui, uv, s0_r, s0_a, lay, dt, acoef, kt, wl, ws, wo, wf,
-                    wc, wr):
+                    wc, wr, amode, ya_store, awa_store):
     """The pass of several runs whose inputs are ``scales[c] u_r + u_a``, from two propagations.
 
     The model is linear: the states of run ``c`` are ``scales[c] x_r + x_a``,
@@ -665,6 +827,13 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
     ``[ξ, u]`` to ``last_r``, ``last_a``. Returns the moments, lane-summed:
     ``mom`` (3, nsum), ``cm`` (nacc, 11), ``rw`` (2, nc), ``ain`` (2,), and
     the peaks ``pk`` (nruns, nc) and ``cpk`` (nruns, nacc).
+
+    The ``a`` part does not depend on the road: ``amode`` 1 also keeps its
+    rows and weighted accelerations, group by group, in ``ya_store``
+    (ngroups, nq, LANES) and ``awa_store`` (ngroups, nacc, LANES); ``amode``
+    2 reads them from there instead of propagating ``u_a`` (``rows_a`` and
+    ``last_a`` are then left as given) — the same numbers, so the same bits,
+    for the other roads of one cycle. ``amode`` 0: neither.
     """
     N, m = u_r.shape
     n = HsT.shape[1]
@@ -701,7 +870,7 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
     for k0 in range(0, N, bs):
         k1 = min(N, k0 + bs)
         nb = k1 - k0
-        for which in range(2):
+        for which in range(1 if amode == 2 else 2):
             u = u_r if which == 0 else u_a
             st = st_r if which == 0 else st_a
             S = S_r if which == 0 else S_a
@@ -714,28 +883,44 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
             np.dot(S[:nb], MyT, stage[nst : nst + nb])
         if k0 == 0:
             rows_r[0] = stage_r[0]
-            rows_a[0] = stage_a[0]
+            if amode != 2:
+                rows_a[0] = stage_a[0]
         if k1 == N:
             last_r[:] = S_r[nb - 1]
-            last_a[:] = S_a[nb - 1]
             rows_r[1] = stage_r[nst + nb - 1]
-            rows_a[1] = stage_a[nst + nb - 1]
+            if amode != 2:
+                last_a[:] = S_a[nb - 1]
+                rows_a[1] = stage_a[nst + nb - 1]
         nst += nb
         off = 0
         while nst - off > 0 and (nst - off >= LANES or k1 == N):
             L = min(LANES, nst - off)
             block_outputs(stage_r, off, L, u_r, g0, xp, xi, xv, up, ui, uv, xt, ut_r, y_r)
-            block_outputs(stage_a, off, L, u_a, g0, xp, xi, xv, up, ui, uv, xt, ut_a, y_a)
-            moments_block(y_r, y_a, ut_r, ut_a, L, g0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo,
+            gi = g0 // LANES
+            if amode == 2:
+                ya = ya_store[gi]
+                for s_ in range(m):
+                    for kk in range(L):
+                        ut_a[s_, kk] = u_a[g0 + kk, s_]
+            else:
+                block_outputs(stage_a, off, L, u_a, g0, xp, xi, xv, up, ui, uv, xt, ut_a, y_a)
+                ya = y_a
+                if amode == 1:
+                    for r_ in range(nq):
+                        for kk in range(L):
+                            ya_store[gi, r_, kk] = y_a[r_, kk]
+            awg = awa_store[gi] if amode != 0 else awa_store[0]
+            moments_block(y_r, ya, ut_r, ut_a, L, g0, weight, s0_r, s0_a, scales, lay, dt, acoef, kt, wl, ws, wo,
                           wf, wc, wr, mom, pk, cm, cpk, rw, ain, wst_r, wst_a, car_r, car_a, car_t, q, wb, aw_r, aw_a,
-                          d_r, d_a)
+                          d_r, d_a, amode, awg)
             off += L
             g0 += L
         if off:
             for r in range(nst - off):
                 for j in range(n):
                     stage_r[r, j] = stage_r[off + r, j]
-                    stage_a[r, j] = stage_a[off + r, j]
+                    if amode != 2:
+                        stage_a[r, j] = stage_a[off + r, j]
             nst -= off
     peaks = np.zeros((ncls, nc))
     cpeaks = np.zeros((ncls, nacc))
