@@ -699,9 +699,11 @@ class _PassSpec:
             pw_r = mu_r = mu_i = lti._DUMMY_1D
         first_x, last_x, last = np.empty(n), np.empty(n), np.empty(n + m)
         args = self._args(x0)
+        # the two walks side by side need two threads that really run at once: with numba's JIT disabled
+        # (NUMBA_DISABLE_JIT, a debugging switch) prange is range, and the producer would wait for ever
+        piped = numba.get_num_threads() >= 2 and not numba.config.DISABLE_JIT
         raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, pw_r, mu_r, mu_i,
-                             plan.one_pass, lti._BLOCK, numba.get_num_threads() >= 2, first_x, last_x, last, weight,
-                             *args)
+                             plan.one_pass, lti._BLOCK, piped, first_x, last_x, last, weight, *args)
         ends = [trajectory_pass(row[None], u[k : k + 1], weight[k : k + 1], *args)
                 for row, k in ((first_x, 0), (last_x, N - 1))]
         if plan.one_pass:
