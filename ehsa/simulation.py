@@ -37,14 +37,18 @@ time-series accessors raise :class:`StatesNotKeptError`. Batch jobs
 
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import pandas as pd
 
 from . import lti
 from ._kernels_lti import chunk_ends
-from ._kernels_simulation import LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, streaming_pass, superposed_pass, \
+from ._kernels_simulation import LANES, LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, streaming_pass, superposed_pass, \
     trajectory_pass
 from ._validation import require_bool, require_choice, require_rate
 from .cycles import MOVING_SPEED, _grid_kinematics_into, time_grid
@@ -111,7 +115,8 @@ class SimulationResult:
     Attributes
     ----------
     time : ndarray (N,)
-        s, uniform.
+        s, uniform. ``time``, ``speed`` and ``position`` are read-only: the
+        runs on one cycle at one rate share them.
     states : ndarray (N, n)
         State trajectory, columns ``model.state_labels`` (SI units).
     inputs : ndarray (N, m)
@@ -681,18 +686,24 @@ class _PassSpec:
         n, m, N = plan.disc.n, plan.disc.m, plan.N
         u = plan.u
         nchunk = plan.starts.size
-        ends = np.zeros((nchunk, n))
         if plan.one_pass:
+            # the chunks' true start states are computed during the walk, from the end of the chunk before
             st_pass = plan.pass_starts
-            chunk_ends(*plan.kernel_args[:5], plan.modal, u, plan.starts, st_pass, ends, nchunk - 1, lti._BLOCK)
-            true = plan.true_starts(ends)
+            true = np.empty((nchunk, n))
+            true[0] = plan.xi0
+            pw_r, mu_r, mu_i = lti._modal_powers(plan.disc.modal, plan.L)
         else:
+            ends = np.zeros((nchunk, n))
             chunk_ends(*plan.kernel_args[:5], plan.modal, u, plan.starts, ends, ends, nchunk - 1, lti._BLOCK)
             st_pass = true = plan.true_starts(ends)
+            pw_r = mu_r = mu_i = lti._DUMMY_1D
         first_x, last_x, last = np.empty(n), np.empty(n), np.empty(n + m)
         args = self._args(x0)
-        raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, lti._BLOCK,
-                             first_x, last_x, last, weight, *args)
+        # the two walks side by side need two threads that really run at once: with numba's JIT disabled
+        # (NUMBA_DISABLE_JIT, a debugging switch) prange is range, and the producer would wait for ever
+        piped = numba.get_num_threads() >= 2 and not numba.config.DISABLE_JIT
+        raw = streaming_pass(*plan.kernel_args[:7], u, plan.starts, st_pass, true, plan.horizon, pw_r, mu_r, mu_i,
+                             plan.one_pass, lti._BLOCK, piped, first_x, last_x, last, weight, *args)
         ends = [trajectory_pass(row[None], u[k : k + 1], weight[k : k + 1], *args)
                 for row, k in ((first_x, 0), (last_x, N - 1))]
         if plan.one_pass:
@@ -893,18 +904,58 @@ class _Drive:
     meta: dict
 
 
+#: The cycles' kinematics on their time grids, most recently used last (:func:`_kinematics`).
+_KINEMATICS: OrderedDict = OrderedDict()
+#: How many (cycle, sample rate) grids :func:`_kinematics` keeps (about 29 MB each for WLTC class 3b at 500 Hz).
+_KINEMATICS_SIZE = 2
+_KINEMATICS_LOCK = threading.Lock()
+
+
+def _kinematics(cycle, sample_rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The time grid of ``cycle`` at ``sample_rate`` and its speed, position and acceleration on it, read-only.
+
+    :func:`ehsa.cycles.time_grid` and :func:`ehsa.cycles.uniform_kinematics`,
+    kept for the last :data:`_KINEMATICS_SIZE` cycles and rates: every
+    design run on one cycle (a sweep's seeds and classes, a user's loop)
+    has the same grid. The key is the cycle's content (its name and a
+    digest of its time and speed samples, which are read-only), so an equal
+    cycle loaded again finds the same arrays, and the arrays are read-only,
+    so no run changes another's: the values are those computed afresh, to
+    the bit.
+    """
+    digest = hashlib.blake2b(np.ascontiguousarray(cycle.time).tobytes(), digest_size=32)
+    digest.update(np.ascontiguousarray(cycle.speed).tobytes())
+    key = (cycle.name, float(sample_rate), digest.hexdigest())
+    with _KINEMATICS_LOCK:
+        hit = _KINEMATICS.get(key)
+        if hit is not None:
+            _KINEMATICS.move_to_end(key)
+            return hit
+    t = time_grid(cycle, sample_rate)
+    n = t.size
+    speed, position, accel = np.empty(n), np.empty(n), np.empty(n)
+    _grid_kinematics_into(cycle, t, speed, position, accel)
+    for a in (t, speed, position, accel):
+        a.setflags(write=False)
+    with _KINEMATICS_LOCK:
+        _KINEMATICS[key] = (t, speed, position, accel)
+        while len(_KINEMATICS) > _KINEMATICS_SIZE:
+            _KINEMATICS.popitem(last=False)
+    return t, speed, position, accel
+
+
 def _drive(vehicle, cycle, sample_rate, *, road_class="C", seed=0, wheel_input="physical", band=None,
            road=None) -> _Drive:
     """The time grid and inputs of :func:`simulate` (its road generated, or ``road`` checked and copied in)."""
-    t = time_grid(cycle, sample_rate)
+    t, speed, position, accel = _kinematics(cycle, sample_rate)
     n = t.size
     full = isinstance(vehicle, FullCar)
     ncorner = len(vehicle.corners)
     # inputs: road heights under each tyre, then (full car) the cycle's acceleration,
     # written in place into one (N, m) array
     u = np.empty((n, ncorner + 1 if full else ncorner))
-    speed, position = np.empty(n), np.empty(n)
-    _grid_kinematics_into(cycle, t, speed, position, u[:, ncorner] if full else np.empty(n))
+    if full:
+        u[:, ncorner] = accel
     if road is None:
         band = RoadBand() if band is None else band
         kw = dict(wheelbase=vehicle.wheelbase) if full else {}
@@ -983,7 +1034,8 @@ def _split_inputs(drive: _Drive) -> np.ndarray:
     return u_a
 
 
-def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels) -> list[SimulationResult]:
+def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels,
+                accel_part: dict | None = None) -> list[SimulationResult]:
     """Streaming runs of ``prep.model`` on the road of ``drive`` scaled by each of ``scales``, from two propagations.
 
     ``drive.u`` holds the road alone and ``u_a`` the cycle's accelerations
@@ -995,6 +1047,12 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels)
     alone (``ehsa._kernels_simulation.superposed_pass``). Each run's
     summaries equal those of its own simulation to rounding (1e-13
     relative); ``labels`` name each run's road class in its ``meta``.
+
+    ``accel_part``, a dict kept by the caller for one model and cycle: the
+    response to the accelerations alone does not depend on the road, so the
+    first call stores its pass rows there and the next ones, on other roads
+    of the cycle, read them instead of propagating ``u_a`` again (checked
+    to be the same ``u_a``); the results are the same bits.
     """
     model, disc, spec = prep.model, prep.disc, prep.spec
     scales = np.ascontiguousarray(scales, dtype=float)
@@ -1011,9 +1069,22 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels)
     rows_r, rows_a = np.empty((2, n)), np.empty((2, n))
     last_r, last_a = np.empty(n + m), np.empty(n + m)
     weight = (drive.speed > MOVING_SPEED).astype(float)
+    nq, nacc = spec.C.shape[0], int(spec.lay[2])
+    stored = accel_part is not None and "rows" in accel_part and np.array_equal(accel_part["u_a"], u_a)
+    if stored:
+        amode, ya, awa = 2, accel_part["rows"], accel_part["weighted"]
+        rows_a[:], last_a[:] = accel_part["rows_a"], accel_part["last_a"]
+    elif accel_part is not None:
+        ngroup = -(-N // LANES)
+        amode, ya, awa = 1, np.empty((ngroup, nq, LANES)), np.empty((ngroup, nacc, LANES))
+    else:
+        amode, ya, awa = 0, np.zeros((1, nq, LANES)), np.zeros((1, nacc, LANES))
     mom, cm, rw, ain, peaks, cpeaks = superposed_pass(
         *plan_r.kernel_args[:7], plan_r.u, plan_a.u, plan_r.xi0, plan_a.xi0, scales, lti._BLOCK, rows_r, rows_a,
-        last_r, last_a, weight, *args[:6], s0_r, s0_a, *args[7:])
+        last_r, last_a, weight, *args[:6], s0_r, s0_a, *args[7:], amode, ya, awa)
+    if amode == 1:
+        accel_part.clear()
+        accel_part.update(u_a=u_a.copy(), rows=ya, weighted=awa, rows_a=rows_a.copy(), last_a=last_a.copy())
     final_r, final_a = last_r @ plan_r.km.MxT, last_a @ plan_a.km.MxT
     distance = float(drive.position[-1] - drive.position[0])
     out = []
