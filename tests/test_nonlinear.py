@@ -213,18 +213,29 @@ def near_threshold_runs():
     return {fs: simulate(TWIZY_45, dev, cyc, road_class="A", seed=0, sample_rate=fs) for fs in (500.0, 1000.0, 2000.0)}
 
 
-def test_near_threshold_the_audit_residual_is_the_integrators_convergent_error(near_threshold_runs):
-    # the residual is the scheme's error in the steps where a bridge switches (ehsa.nonlinear's docstring): it
-    # falls with the step much faster than a quadrature's error would, and the harvest converges with it
+def test_near_threshold_the_audit_residual_and_the_harvest_converge_with_the_step(near_threshold_runs):
+    # with a blocked bridge's current held at zero through a step and Simpson's rule over the conducting steps
+    # (ehsa.nonlinear's docstring), what is left falls about as the step's square, and the harvest at 500 Hz is
+    # within 0.3 % of its 2000 Hz value (it was 1.3 % below without them)
     res = {fs: abs(r.energy_audit()["relative_residual"]) for fs, r in near_threshold_runs.items()}
-    assert res[1000.0] < res[500.0] / 5 and res[2000.0] < res[1000.0] / 5 and res[2000.0] < 1e-3
+    assert res[1000.0] < res[500.0] / 3 and res[2000.0] < res[1000.0] / 2 and res[2000.0] < 1e-4
     h = {fs: r.mean_powers()["harvested"].sum() for fs, r in near_threshold_runs.items()}
-    assert abs(h[1000.0] / h[2000.0] - 1) < abs(h[500.0] / h[2000.0] - 1) / 4
+    assert abs(h[500.0] / h[2000.0] - 1) < 3e-3 and abs(h[1000.0] / h[2000.0] - 1) < 1e-3
     assert 0.05 < near_threshold_runs[500.0].conduction_fraction().mean() < 0.2  # a pulsed bridge indeed
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15: near its threshold a bridge's switching steps cost the 500 Hz "
-                                        "integrator ~1 % of the energy; switches are not located within a step")
+def test_switching_steps_redone_in_sub_steps_close_the_audit_further(near_threshold_runs, monkeypatch):
+    # what is left at 500 Hz sits in the steps where a bridge switches: redone in sub-steps, it shrinks
+    cyc = load_cycle("wltc_class3b").slice(1180.0, 1240.0)
+    dev = replace(BS, load=RectifierBattery(48.0, 0.7, BS.load_resistance))
+    monkeypatch.setattr(nonlinear, "SUBSTEPS", 8)
+    r = simulate(TWIZY_45, dev, cyc, road_class="A", seed=0)
+    assert r.meta["substepped_steps"] == r.meta["switching_steps"] > 0
+    before = abs(near_threshold_runs[500.0].energy_audit()["relative_residual"])
+    assert abs(r.energy_audit()["relative_residual"]) < before / 3
+    assert near_threshold_runs[500.0].meta["substepped_steps"] == 0  # the default: not redone
+
+
 def test_near_threshold_the_audit_closes_to_a_tenth_of_a_percent_at_500_hz(near_threshold_runs):
     assert abs(near_threshold_runs[500.0].energy_audit()["relative_residual"]) < 1e-3
 
@@ -253,8 +264,10 @@ def test_rectifier_blocks_below_its_threshold(wltc_slice):
         emf = dev.emf_constant * np.abs(r["strut_velocity_FL"])
         assert np.all(emf[~blocked] > 0.9 * dev.load.threshold)
         mp = r.mean_powers()
+        corr = r.meta["quadrature_correction_moving"][nonlinear.POWER_TERMS.index("battery_stored")]
         np.testing.assert_allclose(mp["battery_stored"], bus * np.array(
-            [np.mean(np.abs(r[f"current_{c}"])[r.moving]) for c in r.corners]), rtol=1e-12)
+            [np.sum(np.abs(r[f"current_{c}"])[r.moving]) for c in r.corners]) / r.moving.sum()
+            + corr * r.sample_rate / r.moving.sum(), rtol=1e-12)
     assert 0 < frac[48.0] < frac[12.0] < 1
 
 
@@ -337,9 +350,13 @@ def _plain_summaries(r):
     P = r.power_series()
     w = r.moving
     dt = 1.0 / r.sample_rate
-    means = {col: P[col].to_numpy()[w].mean() for col in P}
-    means_all = {col: P[col].to_numpy().mean() for col in P}
-    energy = {col: np.trapezoid(P[col].to_numpy(), dx=dt) for col in P}
+    # the integrals the integrator adds where the samples' trapezoid falls short (ehsa.nonlinear.propagate)
+    ca, cm = r.meta["quadrature_correction"], r.meta["quadrature_correction_moving"]
+    corr = {f"{t}_{c}": (ca[k, j], cm[k, j]) for k, t in enumerate(nonlinear.POWER_TERMS)
+            for j, c in enumerate(r.corners)}
+    means = {col: (P[col].to_numpy()[w].sum() + corr[col][1] / dt) / w.sum() for col in P}
+    means_all = {col: (P[col].to_numpy().sum() + corr[col][0] / dt) / w.size for col in P}
+    energy = {col: np.trapezoid(P[col].to_numpy(), dx=dt) + corr[col][0] for col in P}
     m = r.model
     road = 0.0
     for j, c in enumerate(r.corners):
