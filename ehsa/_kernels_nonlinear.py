@@ -787,9 +787,9 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
 # The linear pass's block outputs and W_k filter, the same Python functions compiled inline into the summary
 # pass (see controlled_resistance: its bits must not depend on what was compiled before).
 block_outputs = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
-                           inline="always")(_block_outputs.py_func)
+                           inline="always")(getattr(_block_outputs, "py_func", _block_outputs))
 weighted_block = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
-                            inline="always")(_weighted_block.py_func)
+                            inline="always")(getattr(_weighted_block, "py_func", _weighted_block))
 
 #: Quantities per corner the summary pass reads (rows ``q * nc + j`` of its output rows), in this order.
 SUMMARY_OUTPUTS = ("current", "strut_velocity", "strut_acceleration", "drive_velocity", "drive_acceleration",
