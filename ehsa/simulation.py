@@ -384,24 +384,7 @@ class SimulationResult:
                 seat_sums = cached
             else:
                 raise StatesNotKeptError(f"the seat acceleration at {key} (this run's seats: {list(s['seats'])})")
-        n = s["n"]
-
-        def sums(row):
-            return AccelerationSums(samples=n, sq=float(row[0]), peak=float(row[3]), weighted_sq=float(row[1]),
-                                    weighted_4th=float(row[2]))
-
-        record = RideRecord(
-            fs=self.sample_rate,
-            samples=n,
-            body=sums(s["channels"][0]),
-            corners=self.corners,
-            static_tire_load=self.model.static_tire_load,
-            tire_force_sq=s["tire_sq"],
-            travel_sq=s["travel_sq"],
-            travel_peak=s["travel_peak"],
-            seat=None if seat_sums is None else sums(seat_sums),
-        )
-        return pd.Series(_ride_metrics(record, weighted=weighted), name="ride_metrics")
+        return _ride_series(self, s, seat_sums, weighted)
 
     def initial_state_strut(self, j: int) -> float:
         """Strut deflection at the start of the run (equilibrium on the initial road), m."""
@@ -535,30 +518,35 @@ class NonlinearSimulationResult(NonlinearResults, SimulationResult):
         """
         key = None if seat is None else _seat_key(seat)
         s = self._summary(key)
-        n = s["n"]
-
-        def sums(row):
-            return AccelerationSums(samples=n, sq=float(row[0]), peak=float(row[3]), weighted_sq=float(row[1]),
-                                    weighted_4th=float(row[2]))
-
-        record = RideRecord(
-            fs=self.sample_rate,
-            samples=n,
-            body=sums(s["channels"][0]),
-            corners=self.corners,
-            static_tire_load=np.asarray(self.model.static_tire_load, dtype=float),
-            tire_force_sq=s["tire_sq"],
-            travel_sq=s["travel_sq"],
-            travel_peak=s["travel_peak"],
-            seat=None if key is None else sums(s["channels"][1 + s["seats"].index(key)]),
-        )
-        return pd.Series(_ride_metrics(record, weighted=weighted), name="ride_metrics")
+        return _ride_series(self, s, None if key is None else s["channels"][1 + s["seats"].index(key)], weighted)
 
 
 #: Key of the one-pass results in ``SimulationResult._cache`` (no output has this label).
 _PASS_KEY = "<one pass>"
 # The compiled pass sums the products of ehsa.powers, in that order.
 assert PASS_PRODUCTS == tuple(p.name for p in PRODUCTS), "ehsa._kernels_simulation and ehsa.powers disagree"
+
+
+def _ride_series(result, s: dict, seat_sums, weighted: bool) -> pd.Series:
+    """The ride metrics of a run from its compiled pass's sums ``s`` (linear or nonlinear), seat sums optional."""
+    n = s["n"]
+
+    def sums(row):
+        return AccelerationSums(samples=n, sq=float(row[0]), peak=float(row[3]), weighted_sq=float(row[1]),
+                                weighted_4th=float(row[2]))
+
+    record = RideRecord(
+        fs=result.sample_rate,
+        samples=n,
+        body=sums(s["channels"][0]),
+        corners=result.corners,
+        static_tire_load=np.asarray(result.model.static_tire_load, dtype=float),
+        tire_force_sq=s["tire_sq"],
+        travel_sq=s["travel_sq"],
+        travel_peak=s["travel_peak"],
+        seat=None if seat_sums is None else sums(seat_sums),
+    )
+    return pd.Series(_ride_metrics(record, weighted=weighted), name="ride_metrics")
 
 
 def _seat_key(seat) -> tuple[float, float]:
