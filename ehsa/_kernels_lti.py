@@ -63,6 +63,32 @@ _U = numba.uint64
 
 
 @numba.njit(cache=True, boundscheck=False, nogil=True, inline="always")
+def free_block(Z, st, nb, lam_r, sig, om):  # pragma: no cover - compiled
+    """``Z[:nb]``: the modal state ``st`` and its next ``nb - 1`` free steps (no input); ``st`` ends ``nb`` steps on.
+
+    Real modes decay by ``lam_r``, each complex pair ``(a, b)`` turns by
+    ``(sig, om)``: the free response that the one-pass scheme adds to a
+    chunk's first rows (inlined in numba's IR, so each caller keeps its own
+    arithmetic flags).
+    """
+    n = st.shape[0]
+    nr = lam_r.shape[0]
+    npair = sig.shape[0]
+    for r in range(nb):
+        for j in range(n):
+            Z[r, j] = st[j]
+        for j in range(nr):
+            st[j] = lam_r[j] * st[j]
+        for q in range(npair):
+            ia = nr + q
+            ib = nr + npair + q
+            a = st[ia]
+            b = st[ib]
+            st[ia] = sig[q] * a + om[q] * b
+            st[ib] = sig[q] * b - om[q] * a
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True, inline="always")
 def store_row(S, r, st, u, k, n, m):  # pragma: no cover - compiled
     """``S[r] = [st, u[k]]``: the row of the block buffer that the output products read."""
     one = _U(1)
@@ -187,8 +213,6 @@ def free_corrections(lam_r, sig, om, MyT, MxT, want_x, starts, N, S, H, y, x, bs
     """
     n = S.shape[1]
     nchunk = starts.shape[0]
-    nr = lam_r.shape[0]
-    nc = sig.shape[0]
     for c in numba.prange(1, nchunk):
         st = S[c].copy()
         Z = np.empty((bs, n))
@@ -197,18 +221,7 @@ def free_corrections(lam_r, sig, om, MyT, MxT, want_x, starts, N, S, H, y, x, bs
         for k0 in range(lo, hi, bs):
             k1 = min(hi, k0 + bs)
             nb = k1 - k0
-            for r in range(nb):
-                for j in range(n):
-                    Z[r, j] = st[j]
-                for j in range(nr):
-                    st[j] = lam_r[j] * st[j]
-                for q in range(nc):
-                    ia = nr + q
-                    ib = nr + nc + q
-                    a = st[ia]
-                    b = st[ib]
-                    st[ia] = sig[q] * a + om[q] * b
-                    st[ib] = sig[q] * b - om[q] * a
+            free_block(Z, st, nb, lam_r, sig, om)
             y[k0:k1] += np.dot(Z[:nb], MyT[:n])
             if want_x:
                 x[k0:k1] += np.dot(Z[:nb], MxT[:n])

@@ -25,7 +25,7 @@ from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ._kernels_lti import _fma, full_steps, modal_power_into, modal_steps
+from ._kernels_lti import _fma, free_block, full_steps, modal_power_into, modal_steps
 
 
 @intrinsic
@@ -444,8 +444,6 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
     N = u.shape[0]
     n = st.shape[0]
     nchunk = starts.shape[0]
-    nr = lam_r.shape[0]
-    npair = sig.shape[0]
     MyT_xi = MyT[:n]
     for b in range(b0, b1):
         k0 = blk[b]
@@ -490,18 +488,7 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
         np.dot(S[:nb], MyT, out)
         if k0 < zend:
             nz = min(k1, zend) - k0
-            for rr in range(nz):
-                for j in range(n):
-                    Z[rr, j] = zst[j]
-                for j in range(nr):
-                    zst[j] = lam_r[j] * zst[j]
-                for p in range(npair):
-                    ia = nr + p
-                    ib = nr + npair + p
-                    a = zst[ia]
-                    bb = zst[ib]
-                    zst[ia] = sig[p] * a + om[p] * bb
-                    zst[ib] = sig[p] * bb - om[p] * a
+            free_block(Z, zst, nz, lam_r, sig, om)
             out[:nz] += np.dot(Z[:nz], MyT_xi)
         if k0 == 0:
             first_x[:] = out[0]
