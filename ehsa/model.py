@@ -164,6 +164,18 @@ def _label_index(labels, label: str) -> int:
         raise ValueError(f"unknown output {label!r}; valid outputs include {', '.join(labels[:12])}, ...") from None
 
 
+def _seat_weights(labels, x: float, y: float) -> list:
+    """The body accelerations that make the vertical acceleration at seat ``(x, y)``, as ``(label, weight)``.
+
+    :math:`\\ddot z - x\\ddot\\theta + y\\ddot\\varphi` (small angles, as
+    :meth:`ehsa.simulation.SimulationResult.body_acceleration_at`); a quarter
+    car, without pitch and roll outputs, has only bounce.
+    """
+    if "pitch_acceleration" in labels:
+        return [("bounce_acceleration", 1.0), ("pitch_acceleration", -x), ("roll_acceleration", y)]
+    return [("bounce_acceleration", 1.0)]
+
+
 def _sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     """Eigenvalues of ``A`` (rad/s), sorted by imaginary part then real part."""
     ev = np.linalg.eigvals(A)

@@ -168,8 +168,8 @@ from .clutch import MotionRectifier
 from .harvesters import Harvester, ViscousDamper
 from .limits import SuspensionLimits, static_deflection
 from .loads import ControlledLoad, RectifierBattery
-from .model import (assemble, _label_index, mechanical_matrices, normalize_devices, _sorted_eigenvalues,
-                    _static_tire_load)
+from .model import (assemble, _label_index, mechanical_matrices, normalize_devices, _seat_weights,
+                    _sorted_eigenvalues, _static_tire_load)
 from .vehicle import FullCar
 
 __all__ = [
@@ -538,10 +538,7 @@ def _summary_tables(model: "NonlinearModel", sample_rate: float, seats: tuple) -
 
     chans = [channel([("bounce_acceleration", 1.0)])]
     for x, y in seats:
-        if "pitch_acceleration" in labels:
-            chans.append(channel([("bounce_acceleration", 1.0), ("pitch_acceleration", -x), ("roll_acceleration", y)]))
-        else:
-            chans.append(channel([("bounce_acceleration", 1.0)]))
+        chans.append(channel(_seat_weights(labels, x, y)))
     for ch in chans:
         for c_row, d_row in ch:
             rows_c.append(c_row)

@@ -52,7 +52,7 @@ from ._kernels_simulation import LANES, LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, str
     trajectory_pass
 from ._validation import require_bool, require_choice, require_rate
 from .cycles import MOVING_SPEED, _grid_kinematics_into, time_grid
-from .model import Model, assemble
+from .model import Model, _seat_weights, assemble
 from .metrics import AccelerationSums, RideRecord, discrete_weighting, ride_metrics as _ride_metrics
 from .nonlinear import NonlinearModel, NonlinearResults, assemble_nonlinear, is_nonlinear
 from .nonlinear import propagate as _propagate_nonlinear
@@ -632,11 +632,7 @@ class _PassSpec:
 
         chans = [channel([("bounce_acceleration", 1.0)])]
         for x, y in seats:
-            if "pitch_acceleration" in labels:
-                chans.append(channel([("bounce_acceleration", 1.0), ("pitch_acceleration", -x),
-                                      ("roll_acceleration", y)]))
-            else:  # a quarter car has only bounce
-                chans.append(channel([("bounce_acceleration", 1.0)]))
+            chans.append(channel(_seat_weights(labels, x, y)))
         for ch in chans:
             for c_row, d_row in ch:
                 C.append(c_row)
