@@ -63,6 +63,16 @@ def controlled_resistance(code, gain, weight, r_min, r_max, r_i, kk, vs, vw):
     return min(max(r, r_min), r_max)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def bound_digit(r, r_min, r_max):
+    """A controlled load's table digit for its resistance ``r``: 1 at ``r_min``, 2 at ``r_max``, else 0."""
+    if r == r_min:
+        return 1
+    if r == r_max:
+        return 2
+    return 0
+
+
 @numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _invert(K, Kinv, na):
     """``Kinv[:na, :na] = inverse of K[:na, :na]`` (Gauss-Jordan, partial pivoting; K is overwritten)."""
@@ -202,7 +212,8 @@ def _row(ptr, idx, val, q, x, g, n):
 @numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
               g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
-              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner):
+              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner,
+              ctrl_unit):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
     ``PhiT`` is the step matrix transposed and ``W0T``, ``WendT`` the channel
@@ -236,6 +247,17 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     step, ``T + mask`` for the sub-step and ``2T + mask`` for the half step,
     bit ``rect_bit[e]`` of ``mask`` set for such a bridge), and its channel
     reads the open-circuit voltage (measurement ``el_y[e, 1]``).
+
+    Likewise a controlled load whose resistance sits at the same bound at
+    both ends of a (sub-)step (``r_min`` or ``r_max``: the clipped laws of
+    skyhook type spend most of the time there) keeps it throughout: the step
+    uses the tables of the reference with that corner's resistance at the
+    bound (digit 1 for ``r_min``, 2 for ``r_max`` of the table index, in
+    place value ``ctrl_unit[e]`` above the bridges' bits; 0 for a load
+    without range), its channel absorbed in them; after the step the channel
+    takes the value ``(R_e - R_ref) i`` of the end state, the next step's
+    start value. A step whose choice of tables does not settle in ten
+    active-set iterations falls back to the reference's.
 
     Over a step not redone in which a bridge with a threshold conducts, the
     power terms that follow the current (``harvested``, ``battery_stored``,
@@ -278,6 +300,14 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     for e in range(ne):
         if el_kind[e] == CTRL or el_kind[e] == CTRL0:
             has_ctrl = True
+    # controlled loads: the table digit of the resistance at the current sample (cdig; at the step's start
+    # cdig_st), at the (sub-)step's start (sdig), of the latest iterate (idig); absorbed: at one bound over
+    # the step, in its tables
+    cdig = np.zeros(ne, dtype=np.int64)
+    cdig_st = np.zeros(ne, dtype=np.int64)
+    sdig = np.zeros(ne, dtype=np.int64)
+    idig = np.zeros(ne, dtype=np.int64)
+    absorbed = np.zeros(ne, dtype=np.bool_)
     rhs = np.empty(ng)
     eq_ch = np.empty(ng, dtype=np.int64)
     eq_y = np.empty((ng, 2), dtype=np.int64)
@@ -334,6 +364,8 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                                       el_par[e, 1], el_par[e, 3], el_par[e, 4],
                                                       y[el_y[e, 1]], y[el_y[e, 2]])
             dR[e] = out[0, el_aux[e]] - el_par[e, 2]
+            if ctrl_unit[e] != 0:
+                cdig[e] = bound_digit(out[0, el_aux[e]], el_par[e, 0], el_par[e, 1])
     for k0 in range(0, N - 1, BLOCK):
         k1 = min(N - 1, k0 + BLOCK)
         nb = k1 - k0
@@ -349,6 +381,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
             for e in range(ne):
                 md_st[e] = mode[e]
                 dR_st[e] = dR[e]
+                cdig_st[e] = cdig[e]
             fine = False
             while True:
                 nstep = nsub if fine else 1
@@ -379,6 +412,8 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                     for e in range(ne):
                         if rect_bit[e] != 0 and mode[e] == 0:
                             smask += rect_bit[e]
+                        sdig[e] = cdig[e]  # a controlled load at a bound: first guess, it stays there
+                        idig[e] = cdig[e]
                     pmask = -1
                     converged = False
                     changed_any = False
@@ -388,6 +423,11 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                         for e in range(ne):
                             if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
                                 cmask += rect_bit[e]
+                        force_ref = it >= 10  # the tables' choice did not settle: the reference's
+                        for e in range(ne):
+                            absorbed[e] = ctrl_unit[e] != 0 and not force_ref and sdig[e] != 0 and idig[e] == sdig[e]
+                            if absorbed[e]:
+                                cmask += sdig[e] * ctrl_unit[e]
                         if cmask != pmask:  # -- prediction: the linear step plus the start values
                             pmask = cmask
                             tix = cmask + (T if fine else 0)
@@ -475,14 +515,19 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                 r_e = controlled_resistance(int(el_par[e, 7]), el_par[e, 5], el_par[e, 6], el_par[e, 0], el_par[e, 1], el_par[e, 3], el_par[e, 4],
                                                             y[el_y[e, 1]], y[el_y[e, 2]])
                                 dR[e] = r_e - el_par[e, 2]
-                                known[c0] = False
-                                eq_ch[na] = c0
-                                eq_y[na, 0] = el_y[e, 0]
-                                eq_a[na, 0] = -dR[e] if kind == CTRL else -dR[e] / (el_par[e, 3] + el_par[e, 2] + dR[e])
-                                eq_y[na, 1] = -1
-                                eq_b[na] = 1.0
-                                eq_r[na] = 0.0
-                                na += 1
+                                if absorbed[e]:  # at its bound throughout: in the tables
+                                    known[c0] = True
+                                    g[c0] = 0.0
+                                else:
+                                    known[c0] = False
+                                    eq_ch[na] = c0
+                                    eq_y[na, 0] = el_y[e, 0]
+                                    eq_a[na, 0] = (-dR[e] if kind == CTRL
+                                                   else -dR[e] / (el_par[e, 3] + el_par[e, 2] + dR[e]))
+                                    eq_y[na, 1] = -1
+                                    eq_b[na] = 1.0
+                                    eq_r[na] = 0.0
+                                    na += 1
                             elif kind == CLUTCH:
                                 known[c0] = True
                                 known[c1] = True
@@ -627,6 +672,11 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                                             y[el_y[e, 1]], y[el_y[e, 2]])
                                 if abs(r_e - el_par[e, 2] - dR[e]) > 1e-12 * (el_par[e, 1] + el_par[e, 3]):
                                     changed = True
+                                if ctrl_unit[e] != 0:  # the tables this end resistance asks for
+                                    d2 = bound_digit(r_e, el_par[e, 0], el_par[e, 1])
+                                    if absorbed[e] != (not force_ref and sdig[e] != 0 and d2 == sdig[e]):
+                                        changed = True
+                                    idig[e] = d2
                             elif kind == TYRE:
                                 d = y[el_y[e, 0]] + el_par[e, 1]
                                 if md == 0 and d < 0.0:
@@ -663,6 +713,12 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                     for e in range(ne):  # a bridge blocked throughout: its channel reads the open-circuit voltage
                         if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
                             g[el_ch[e, 0]] = y[el_y[e, 1]]
+                        if ctrl_unit[e] != 0:
+                            if absorbed[e]:  # a controlled load at its bound: the channel's value at the end
+                                ye = y[el_y[e, 0]]
+                                g[el_ch[e, 0]] = (dR[e] * ye if el_kind[e] == CTRL
+                                                  else dR[e] / (el_par[e, 3] + el_par[e, 2] + dR[e]) * ye)
+                            cdig[e] = idig[e]
                     # -- the state at the step's end
                     for i in range(n):
                         x[i] = xh[i]
@@ -696,6 +752,8 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                             # (a bridge without threshold is its resistor: its switches change nothing)
                             if not (rect_bit[e] != 0 and el_par[e, 0] == 0.0):
                                 switched = True
+                        if cdig[e] != cdig_st[e]:  # a controlled load reached or left a bound
+                            switched = True
                 if not switched:
                     if has_rect:
                         # Simpson's rule instead of the trapezoid for the electrical power terms over a step in which a bridge
@@ -771,6 +829,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                 for e in range(ne):
                     mode[e] = md_st[e]
                     dR[e] = dR_st[e]
+                    cdig[e] = cdig_st[e]
                 fine = True
             for s in range(n):
                 out[k + 1, s] = x[s]

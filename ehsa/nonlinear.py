@@ -86,6 +86,13 @@ others (``ehsa._kernels_nonlinear.integrate``):
   run's energies and mean powers; the stored samples stay those of the
   sampling rate.
 
+One more makes a controlled load's steps at a bound exact: a load whose
+resistance sits at the same bound (``r_min`` or ``r_max``, where the
+clipped laws of skyhook type spend most of their time) at both ends of a
+step keeps it over the step, which uses the tables of the reference with
+that resistance (one per combination of loads at their bounds), the
+channel absorbed.
+
 Consequences, each tested (``tests/test_nonlinear.py``):
 
 * with every element inactive (zero bus voltage and diode drops, a
@@ -132,14 +139,19 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   bridge's channel, held linear over the step, let a current flow inside
   the step (zero only at the samples) whose work no power term books, and
   the samples' trapezoid cut the conducting pulses short; the steps in
-  which a bridge switches carried little of it. The controlled loads leave
-  the largest residual (the skyhook loads of the loads chapter, up to
-  about 0.9 % over the cycle at 500 Hz): the channel :math:`(R_e -
-  R_{ref}) i` is held linear over a step while the controller moves
-  :math:`R_e`; it falls about tenfold from 500 to 2000 Hz (0.75 % and
-  0.08 % on 40 s of a ball screw at 86 km/h, class C road) and is not
-  treated yet (a table per resistance at its bounds, where skyhook spends
-  most of the time, would make those steps exact).
+  which a bridge switches carried little of it. A controlled load leaves
+  the largest residual, where its channel :math:`(R_e - R_{ref}) i` is
+  held linear over a step: the refinement above makes the steps at a bound
+  exact, and what is left comes from the steps in which the controller
+  jumps between its bounds (on 40 s of WLTC class 3b at 86 km/h from
+  1180 s, class C road, loads from 0 to 1000 Ω at 1500 N·s/m, 500 Hz: the
+  ball screw and the rack-pinion within 0.1 % with each controller, the
+  cable drive's skyhook and groundhook 0.22–0.24 %; before it, skyhook
+  0.65–0.78 %). There the current, whose time constant falls to microseconds
+  at ``r_max``, gives up the inductance's energy :math:`L i^2/2` inside the
+  step, which the samples' trapezoid does not see: that residual does not
+  fall with the step (it is the transient's energy, per jump), and it is
+  largest for the cable drive's large currents at ``r_min``.
 
 References
 ----------
@@ -367,22 +379,46 @@ class NonlinearModel:
         rect_bit = np.zeros(t["el_kind"].size, dtype=np.int64)
         for r, e in enumerate(rect):
             rect_bit[e] = 1 << r
+        # the controlled loads with a range: digit q (base 3, above the bridges' bits) 1 while load q keeps
+        # r_min throughout the step, 2 while it keeps r_max: the reference with that resistance, E_c = 0
+        par = t["el_par"]
+        ctrl = [e for e, kd in enumerate(t["el_kind"]) if kd in (_k.CTRL, _k.CTRL0) and par[e, 0] < par[e, 1]]
+        ctrl_unit = np.zeros(t["el_kind"].size, dtype=np.int64)
+        for q, e in enumerate(ctrl):
+            ctrl_unit[e] = (1 << len(rect)) * 3**q
+        n_tab = (1 << len(rect)) * 3 ** len(ctrl)
 
-        def step_tables(h, mask):
-            A, E = self.A.copy(), self.E.copy()
+        def step_tables(h, index):
+            A, B, E = self.A.copy(), self.B.copy(), self.E.copy()
             for r, e in enumerate(rect):
-                if mask >> r & 1:
+                if index >> r & 1:
                     c = t["el_ch"][e, 0]
                     A += np.outer(self.E[:, c], Sx[t["el_y"][e, 1]])
                     E[:, c] = 0.0
-            disc = lti.discretize_foh(A, np.hstack([self.B, E]), np.eye(n), np.zeros((n, m + ng)), h)
+            for q, e in enumerate(ctrl):
+                digit = index // ctrl_unit[e] % 3
+                if digit:
+                    c, y0 = t["el_ch"][e, 0], t["el_y"][e, 0]
+                    d_r = par[e, digit - 1] - par[e, 2]  # R_e - R_ref at the bound
+                    # the channel's law: g = d_r i (with inductance), g = d_r / (R_i + R_e) e (without)
+                    a = d_r if t["el_kind"][e] == _k.CTRL else d_r / (par[e, 3] + par[e, digit - 1])
+                    A += a * np.outer(self.E[:, c], Sx[y0])
+                    B += a * np.outer(self.E[:, c], Su[y0])
+                    E[:, c] = 0.0
+            disc = lti.discretize_foh(A, np.hstack([B, E]), np.eye(n), np.zeros((n, m + ng)), h)
             G0, G1 = disc.Gamma0, disc.Gamma1
             W0 = np.ascontiguousarray(G0[:, m:])
             W1 = np.ascontiguousarray(G1[:, m:])
             Wend = np.where(foh[None, :], W1, W0 + W1)
             return disc, G0, G1, W0, Wend
 
-        tabs_m = [step_tables(h, mask) for h in (key, key / SUBSTEPS, key / 2) for mask in range(1 << len(rect))]
+        steps = [step_tables(key, index) for index in range(n_tab)]
+        # the sub-step's tables (the step's when no step is redone) and the half step's (Simpson's rule, used
+        # where a bridge has a threshold; otherwise never read: the step's stand in)
+        subs = steps if SUBSTEPS == 1 else [step_tables(key / SUBSTEPS, index) for index in range(n_tab)]
+        has_threshold = any(par[e, 0] > 0.0 for e in rect)
+        halves = [step_tables(key / 2, index) for index in range(n_tab)] if has_threshold else steps
+        tabs_m = steps + subs + halves
         disc, G0, G1, W0, Wend = tabs_m[0]
         pc, pd, coef, _ = _power_rows(self)
         pz_ptr, pz_idx, pz_val = _csr(pc)
@@ -422,6 +458,7 @@ class NonlinearModel:
             el_aux=t["el_aux"],
             nsub=SUBSTEPS,
             rect_bit=rect_bit,
+            ctrl_unit=ctrl_unit,
             power_rows=(pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val),
             pcoef=coef,
             simpson=(np.array(sorted(used), dtype=np.int64), sr_ptr, sr_idx, sr_val, sim_corner),
@@ -1057,7 +1094,7 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"], tabs["Gy"], u, x0, g0,
         modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"], tabs["el_aux"], out, modes, stats,
         tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight,
-        *tabs["simpson"])
+        *tabs["simpson"], tabs["ctrl_unit"])
     nc = len(model.corners)
     return out, modes, dict(unconverged_steps=int(stats[0]), active_set_iterations=int(stats[1]),
                             switching_steps=int(stats[2]), substepped_steps=int(stats[3]),

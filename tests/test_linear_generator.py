@@ -110,8 +110,11 @@ def test_model_carries_the_machine_on_the_wheel_and_the_body(machine):
     np.testing.assert_allclose(dm, want, rtol=1e-9, atol=1e-9)
     assert len(m.dof_labels) == 7  # no drive degree of freedom
     # a quarter car: wheel-hop of the wheel plus mover on spring + tyre, body fixed (hand calc)
-    q = QuarterCar(1e9, 24.0, 10286.0, 106111.0)
-    shorted = replace(machine, load_resistance=1e9)  # open circuit: no damping
+    q = QuarterCar(1e7, 24.0, 10286.0, 106111.0)  # (the body's motion shifts the hop by ~2e-7)
+    # nearly open circuit, ~1 N·s/m: the hop's damping ratio ~3e-4 shifts its frequency by ~4e-8, and every
+    # mode stays clearly stable (an open circuit leaves the hop undamped, its eigenvalue's real part at the
+    # rounding of eig, and the heavy body's mode within the stability check's margin)
+    shorted = replace(machine, load_resistance=1e4)
     ev = assemble(q, shorted).eigenvalues()
     hop = math.sqrt((10286.0 + 106111.0) / (24.0 + machine.mover_mass))
     assert np.min(np.abs(np.abs(ev.imag) - hop)) < 1e-6 * hop

@@ -81,6 +81,22 @@ def test_with_every_nonlinearity_inactive_the_integrator_is_the_lti_step(wltc_sl
     assert (lt["lift_off_s"] == 0).all() and (lt["bump_stop_s"] == 0).all() and (lt["rebound_stop_s"] == 0).all()
 
 
+@pytest.mark.parametrize("device", [BS, CD], ids=["ball_screw", "cable_drive"])
+def test_a_controlled_load_held_at_its_bound_is_that_resistor_exactly(device, wltc_slice):
+    # a controller whose request is always far below what r_max gives: the load sits at r_max throughout,
+    # every step on the tables of that resistance, so the run is the resistor's to rounding (the channel
+    # held linear instead would not be: R_ref is the geometric mean of the bounds' circuits, far from r_max)
+    ctrl = replace(device, load=ControlledLoad("skyhook", 1.0, 40.0, gain=1e-9))
+    r = simulate(TWIZY_45, ctrl, wltc_slice, road_class="C", seed=4)
+    R = r.series(*(f"load_resistance_{c}" for c in TWIZY_45.corners))
+    assert np.all(R == 40.0)
+    ref = simulate(TWIZY_45, replace(device, load=None, load_resistance=40.0), wltc_slice, road_class="C", seed=4)
+    assert lti.max_relative_deviation(r.series(*ref.output_labels).T, ref.outputs) < 1e-9
+    np.testing.assert_allclose(r.mean_powers()["harvested"], ref.mean_powers()["harvested"], rtol=1e-9)
+    # and its audit closes as the resistor's does (the same trapezoids of the same samples)
+    assert r.energy_audit()["relative_residual"] == pytest.approx(ref.energy_audit()["relative_residual"], abs=1e-8)
+
+
 def test_zero_threshold_rectifier_harvests_what_its_resistor_does(wltc_slice):
     # the issue's criterion: bus 0, drops 0, series resistance = the resistor it replaces: within 1 %
     for dev in (BS, RP, CD):
