@@ -213,7 +213,7 @@ def _row(ptr, idx, val, q, x, g, n):
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
               g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
               pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner,
-              ctrl_unit):
+              ctrl_unit, el_sub):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
     ``PhiT`` is the step matrix transposed and ``W0T``, ``WendT`` the channel
@@ -230,7 +230,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     whose active set did not converge, total active-set iterations, steps
     where a mode changed, steps redone in sub-steps.
 
-    A step in which an element switches (a mode at its end differs from the
+    A step in which an element flagged in ``el_sub`` switches (a mode at its end differs from the
     one at its start; for a bridge, one with a threshold) is redone from its start as ``nsub``
     sub-steps of ``dt / nsub`` (tables ``*s``: the same discretization at
     the sub-step), the inputs linear between the samples, each sub-step with
@@ -748,6 +748,8 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                 switched = False
                 if nsub > 1:
                     for e in range(ne):
+                        if not el_sub[e]:
+                            continue
                         if mode[e] != md_st[e]:
                             # (a bridge without threshold is its resistor: its switches change nothing)
                             if not (rect_bit[e] != 0 and el_par[e, 0] == 0.0):

@@ -84,7 +84,12 @@ others (``ehsa._kernels_nonlinear.integrate``):
   the power terms over it are integrated on the sub-steps. The differences from the
   samples' trapezoid are returned by :func:`propagate` and added to the
   run's energies and mean powers; the stored samples stay those of the
-  sampling rate.
+  sampling rate. A motion rectifier's clutch is sub-stepped so by default,
+  in ``CLUTCH_SUBSTEPS`` (4) sub-steps, whatever ``SUBSTEPS``: on the whole
+  WLTC class 3b (class C road) the rack-pinion's audit closes to 0.021 %
+  instead of 0.119 %, the ball screw's to 0.041 % instead of 0.095 %,
+  for about twice the CPU of those runs (0.9 to 2 s; a fifth of the steps
+  are redone).
 
 One more makes a controlled load's steps at a bound exact: a load whose
 resistance sits at the same bound (``r_min`` or ``r_max``, where the
@@ -200,6 +205,10 @@ POWER_TERMS = ("harvested", "battery_stored", "copper_loss", "diode_loss", "mech
 #: Sub-steps of a step in which an element switches (redone at ``dt / SUBSTEPS``; 1: not redone, the default:
 #: at 8 the audit near a threshold closes about six times better, the full-cycle benchmark costs 0.8 s more).
 SUBSTEPS = 1
+#: Sub-steps of a step in which a motion rectifier's clutch engages or frees (redone so even with ``SUBSTEPS``
+#: 1: a clutch switches a few times per wheel oscillation, and its step, held otherwise, leaves the largest
+#: audit residual of the passive elements; the runs with a motion rectifier cost about twice as much).
+CLUTCH_SUBSTEPS = 4
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
 assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
 _SPENT = ("harvested", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss", "viscous_loss",
@@ -412,10 +421,16 @@ class NonlinearModel:
             Wend = np.where(foh[None, :], W1, W0 + W1)
             return disc, G0, G1, W0, Wend
 
+        # the elements whose switches redo a step in sub-steps: every element with SUBSTEPS > 1, else the clutches
+        is_clutch = t["el_kind"] == _k.CLUTCH
+        if SUBSTEPS > 1:
+            nsub, el_sub = SUBSTEPS, np.ones(is_clutch.size, dtype=np.bool_)
+        else:
+            nsub, el_sub = (CLUTCH_SUBSTEPS if is_clutch.any() else 1), is_clutch.copy()
         steps = [step_tables(key, index) for index in range(n_tab)]
         # the sub-step's tables (the step's when no step is redone) and the half step's (Simpson's rule, used
         # where a bridge has a threshold; otherwise never read: the step's stand in)
-        subs = steps if SUBSTEPS == 1 else [step_tables(key / SUBSTEPS, index) for index in range(n_tab)]
+        subs = steps if nsub == 1 else [step_tables(key / nsub, index) for index in range(n_tab)]
         has_threshold = any(par[e, 0] > 0.0 for e in rect)
         halves = [step_tables(key / 2, index) for index in range(n_tab)] if has_threshold else steps
         tabs_m = steps + subs + halves
@@ -456,7 +471,8 @@ class NonlinearModel:
             el_y=t["el_y"],
             el_par=t["el_par"],
             el_aux=t["el_aux"],
-            nsub=SUBSTEPS,
+            nsub=nsub,
+            el_sub=el_sub,
             rect_bit=rect_bit,
             ctrl_unit=ctrl_unit,
             power_rows=(pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val),
@@ -1050,7 +1066,7 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
     stats : dict
         ``unconverged_steps``, ``active_set_iterations``, ``switching_steps``;
         ``substepped_steps`` (nsw,) the steps ``k`` (sample k to k + 1)
-        redone in ``SUBSTEPS`` sub-steps because an element switched
+        redone in sub-steps (``SUBSTEPS``; a clutch's, ``CLUTCH_SUBSTEPS``) because an element switched
         within them, and ``substep_energy`` (nsw, len(POWER_TERMS), nc), J:
         in each, the power terms' integral over the sub-steps minus the
         trapezoid of its two samples (what the samples' quadrature misses;
@@ -1094,7 +1110,7 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"], tabs["Gy"], u, x0, g0,
         modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"], tabs["el_aux"], out, modes, stats,
         tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight,
-        *tabs["simpson"], tabs["ctrl_unit"])
+        *tabs["simpson"], tabs["ctrl_unit"], tabs["el_sub"])
     nc = len(model.corners)
     return out, modes, dict(unconverged_steps=int(stats[0]), active_set_iterations=int(stats[1]),
                             switching_steps=int(stats[2]), substepped_steps=int(stats[3]),

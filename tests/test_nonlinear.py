@@ -252,6 +252,21 @@ def test_switching_steps_redone_in_sub_steps_close_the_audit_further(near_thresh
     assert near_threshold_runs[500.0].meta["substepped_steps"] == 0  # the default: not redone
 
 
+def test_a_clutch_switching_is_sub_stepped_by_default_and_closes_the_audit(monkeypatch):
+    # a motion rectifier's clutch engages and frees a few times per wheel oscillation; redone in sub-steps by
+    # default (with SUBSTEPS at 1), those steps leave the audit a fraction of what holding them did
+    cyc = load_cycle("wltc_class3b").slice(1180.0, 1240.0)
+    dev = replace(RP, motion_rectifier=MotionRectifier(drag=0.0))
+    assert nonlinear.SUBSTEPS == 1 and nonlinear.CLUTCH_SUBSTEPS > 1
+    r = simulate(TWIZY_45, dev, cyc, road_class="C", seed=0)
+    assert r.meta["substepped_steps"] > 0
+    monkeypatch.setattr(nonlinear, "CLUTCH_SUBSTEPS", 1)
+    held = simulate(TWIZY_45, dev, cyc, road_class="C", seed=0)
+    assert held.meta["substepped_steps"] == 0
+    res, res_held = (abs(x.energy_audit()["relative_residual"]) for x in (r, held))
+    assert res < 5e-4 and res < res_held / 3, (res, res_held)
+
+
 def test_near_threshold_the_audit_closes_to_a_tenth_of_a_percent_at_500_hz(near_threshold_runs):
     assert abs(near_threshold_runs[500.0].energy_audit()["relative_residual"]) < 1e-3
 
