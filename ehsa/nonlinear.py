@@ -1064,13 +1064,20 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         compression clutch engaged; tyre 0 on the road, 1 lifted off; stops 0
         free, −1 on the bump stop, +1 on the rebound stop.
     stats : dict
-        ``unconverged_steps``, ``active_set_iterations``, ``switching_steps``;
-        ``substepped_steps`` (nsw,) the steps ``k`` (sample k to k + 1)
-        redone in sub-steps (``SUBSTEPS``; a clutch's, ``CLUTCH_SUBSTEPS``) because an element switched
-        within them, and ``substep_energy`` (nsw, len(POWER_TERMS), nc), J:
-        in each, the power terms' integral over the sub-steps minus the
-        trapezoid of its two samples (what the samples' quadrature misses;
-        the run's energies and means add it).
+        ``unconverged_steps``: the (sub-)steps whose active set did not
+        settle in ``MAX_ITER`` iterations (the step keeps its last iterate:
+        a bridge at its threshold whose modes flip, where the current would
+        slide along zero; redone in sub-steps they become fewer, not none,
+        and the energies move by parts in 1e7); ``active_set_iterations``;
+        ``switching_steps``: the steps in which an element's mode changed;
+        ``substepped_steps``: the steps redone in sub-steps (every switch
+        with ``SUBSTEPS`` > 1, a clutch's with ``CLUTCH_SUBSTEPS``);
+        ``quadrature_correction`` and
+        ``quadrature_correction_moving`` (len(POWER_TERMS), nc), J: the power
+        terms' integrals where the integrator refines them (sub-steps,
+        Simpson's rule) minus the samples' trapezoid over the same steps, over
+        every step and weighted by the step's moving flag (the run's energies
+        and means add them).
     """
     u = np.ascontiguousarray(np.asarray(u, dtype=float))
     n, m = model.B.shape
