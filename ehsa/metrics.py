@@ -53,7 +53,7 @@ __all__ = [
     "ride_metrics",
 ]
 
-#: Parameters of W_k (ISO 2631-1:1997 Annex A; the same values are in the
+#: Parameters of W_k (Annex A of ISO 2631-1, 1997 edition; the same values are in the
 #: weighting-parameter table of ISO 8041). Frequencies in Hz.
 WK_PARAMETERS: dict[str, float] = {
     "f1": 0.4,  # band-limiting high-pass corner
