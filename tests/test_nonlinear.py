@@ -81,8 +81,10 @@ def test_with_every_nonlinearity_inactive_the_integrator_is_the_lti_step(wltc_sl
     assert (lt["lift_off_s"] == 0).all() and (lt["bump_stop_s"] == 0).all() and (lt["rebound_stop_s"] == 0).all()
 
 
-@pytest.mark.parametrize("device", [BS, CD], ids=["ball_screw", "cable_drive"])
-def test_a_controlled_load_held_at_its_bound_is_that_resistor_exactly(device, wltc_slice):
+@pytest.mark.parametrize("name", ["ball_screw", "cable_drive", "ball_screw_without_inductance"])
+def test_a_controlled_load_held_at_its_bound_is_that_resistor_exactly(name, wltc_slice):
+    device = {"ball_screw": BS, "cable_drive": CD,
+              "ball_screw_without_inductance": replace(BS, generator=replace(MAXON_218010, inductance=0.0))}[name]
     # a controller whose request is always far below what r_max gives: the load sits at r_max throughout,
     # every step on the tables of that resistance, so the run is the resistor's to rounding (the channel
     # held linear instead would not be: R_ref is the geometric mean of the bounds' circuits, far from r_max)
