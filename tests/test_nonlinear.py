@@ -25,6 +25,7 @@ CD = PAPER_DESIGNS["cable_drive"]
 QUARTER = TWIZY_45.quarter("FL")
 #: one second at 72 km/h, a constant speed
 STEADY = DrivingCycle(time=np.array([0.0, 1.0]), speed=np.array([20.0, 20.0]), name="72 km/h")
+NO_L = replace(MAXON_218010, inductance=0.0, name="Maxon 218010 without inductance")
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +85,7 @@ def test_with_every_nonlinearity_inactive_the_integrator_is_the_lti_step(wltc_sl
 @pytest.mark.parametrize("name", ["ball_screw", "cable_drive", "ball_screw_without_inductance"])
 def test_a_controlled_load_held_at_its_bound_is_that_resistor_exactly(name, wltc_slice):
     device = {"ball_screw": BS, "cable_drive": CD,
-              "ball_screw_without_inductance": replace(BS, generator=replace(MAXON_218010, inductance=0.0))}[name]
+              "ball_screw_without_inductance": replace(BS, generator=NO_L)}[name]
     # a controller whose request is always far below what r_max gives: the load sits at r_max throughout,
     # every step on the tables of that resistance, so the run is the resistor's to rounding (the channel
     # held linear instead would not be: R_ref is the geometric mean of the bounds' circuits, far from r_max)
@@ -109,7 +110,6 @@ def test_zero_threshold_rectifier_harvests_what_its_resistor_does(wltc_slice):
 
 
 # -- each element against solve_ivp ---------------------------------------------------------------------
-NO_L = replace(MAXON_218010, inductance=0.0, name="Maxon 218010 without inductance")
 ELEMENTS = {
     # name: (device, limits, road class, tolerance on mechanical states, on the current, on the energy)
     "rectifier": (replace(BS, load=RectifierBattery(12.0, 0.7, 1.0)), None, "D", 2e-3, 2e-2, 1e-3),
