@@ -456,13 +456,19 @@ def test_a_plain_rerun_resumes_an_interrupted_run(tmp_path):
     target = "results/doe/ball_screw/pareto.csv"
     proc = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "1", target], cwd=work,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    incomplete = work / ".snakemake" / "incomplete"
+    # Snakemake marks a running job's output in .snakemake/incomplete/<urlsafe base64 of its path>: wait for the
+    # DOE job's own marker (the jobs before it are short, and one that ends between any marker's appearance and
+    # the signal takes its marker with it)
+    from base64 import urlsafe_b64encode
+
+    marker = work / ".snakemake" / "incomplete" / urlsafe_b64encode(target.encode()).decode()
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (incomplete.is_dir() and any(incomplete.rglob("*"))):
+    while time.monotonic() < deadline and not marker.exists() and proc.poll() is None:
         time.sleep(0.05)
+    assert marker.exists(), "the DOE job never started (or Snakemake's marker format changed)"
     proc.send_signal(signal.SIGINT)
     proc.communicate(timeout=120)
-    assert any(incomplete.rglob("*")), "the interrupted job left no incomplete marker"
+    assert marker.exists(), "the interrupted job left no incomplete marker"
     plan = run(work, "--dry-run", target)
     assert plan.returncode == 0, plan.stdout[-3000:] + plan.stderr[-3000:]
     assert "IncompleteFilesException" not in plan.stdout + plan.stderr
