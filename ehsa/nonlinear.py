@@ -156,7 +156,21 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   at ``r_max``, gives up the inductance's energy :math:`L i^2/2` inside the
   step, which the samples' trapezoid does not see: that residual does not
   fall with the step (it is the transient's energy, per jump), and it is
-  largest for the cable drive's large currents at ``r_min``.
+  largest for the cable drive's large currents at ``r_min``. Booking the
+  step's circuit energy exactly instead was tried and left out: with the
+  current's moments over each step whose channel is held linear (Van
+  Loan), :math:`\\int (R_i + R_{ref}) i^2 = k_e \\int v_d i - \\int g i -
+  L \\Delta(i^2)/2`, the drive velocity a cubic through its end values and
+  slopes, these audits close (the nine runs above within 0.061 %, the
+  cable drive's skyhook 0.018 %), but the harvest moves away from
+  solve_ivp (quarter car, class D road, 2 s at 72 km/h, the same loads,
+  500 Hz: the ball screw's skyhook +0.14 % → +0.40 %, groundhook
+  +0.06 % → +0.29 %). The linear hold splits a step's dissipation between
+  the load and the winding unlike the physical resistance does (most of
+  the shift sits in the steps inside the range, not at the jumps), so the
+  trapezoid of the physical powers at the samples stays the better
+  estimate of the harvest, and this residual measures the step's
+  approximation of the controlled circuit rather than a term left out.
 
 References
 ----------
