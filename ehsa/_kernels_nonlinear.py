@@ -213,7 +213,7 @@ def _row(ptr, idx, val, q, x, g, n):
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
               g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
               pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner,
-              ctrl_unit, el_sub):
+              ctrl_unit, el_sub, mom, mom_el, mom_par, mom_au):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
     ``PhiT`` is the step matrix transposed and ``W0T``, ``WendT`` the channel
@@ -266,6 +266,18 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     Simpson's rule: the midpoint state from the half-step tables (only the
     states ``sim_idx`` that the rows ``sr_*`` read: the current, then the
     drive velocity, per corner), the channels as the step holds them.
+
+    Over a (sub-)step in which a controlled load with inductance (``mom_el[e]``
+    its row block, ``mom_par[e]`` its inductance, EMF constant and corner) is
+    not at one bound throughout, its circuit's dissipation comes from the
+    circuit's energy balance, ``k_e int v_d i - L (i1^2 - i0^2) / 2``: the
+    current's moments ``int (t/h)^k i dt``, k = 0..3, exact from the tables
+    ``mom`` (per table, rows ``4 q + k`` over ``[x0, u0, u1, g0, g1]``), the
+    drive velocity the cubic through its end values and slopes (the slopes
+    from the rows ``sr_*`` ``2 nc + j`` and the input rows ``mom_au``). The
+    winding's share stays the samples' trapezoid of ``R_i i^2``, the load
+    gets the rest, and the ``(k_f - k_e) i v_d`` part of ``mechanical_loss``
+    comes from the same ``int v_d i``.
 
     Returns ``corr_all``, ``corr_mov`` (nt * nc,), J (row ``t * nc + j``):
     these integrals minus the samples' trapezoid over the same steps, summed
@@ -345,6 +357,15 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
         if rect_bit[e] != 0 and el_par[e, 0] > 0.0:
             has_rect = True
     h_s = dt / nsub
+    has_mom = False
+    for e in range(ne):
+        if mom_el[e] >= 0:
+            has_mom = True
+    xs0 = np.empty(n)  # the (sub-)step's start: state, channels, controlled loads' R_e - R_ref
+    gsub0 = np.empty(ng)
+    dRs0 = np.zeros(ne)
+    mu = np.zeros(4)
+    pend = np.zeros(nt * nc)  # the step's exact-minus-trapezoid terms, booked once it is not redone
     # measurements at the first sample
     for q in range(ny):
         acc = 0.0
@@ -406,6 +427,13 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                     # -- start values: a first-order-held channel starts from its value at the sample
                     for c in range(ng):
                         gs[c] = g[c] if foh[c] else 0.0
+                    if has_mom:
+                        for i in range(n):
+                            xs0[i] = x[i]
+                        for c in range(ng):
+                            gsub0[c] = g[c]
+                        for e in range(ne):
+                            dRs0[e] = dR[e]
                     # -- the bridges blocked at the (sub-)step's start: while they stay blocked, the step is the
                     # reference's with their current held at zero (tables by the mask of such bridges)
                     smask = 0
@@ -730,6 +758,61 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                     for e in range(ne):  # a blocked bridge carries no current: exactly, not to rounding
                         if el_kind[e] == RECT and mode[e] == 0:
                             x[sx_idx[sx_ptr[el_y[e, 0]]]] = 0.0
+                    if has_mom:
+                        # a controlled load with inductance whose channel the (sub-)step holds linear (not at one
+                        # bound throughout): its circuit's dissipation from the circuit's energy balance,
+                        # L di/dt = k_e v_d - (R_i + R_ref) i - g  =>  int (R_i + R_ref) i^2 + g i =
+                        # k_e int v_d i - L (i1^2 - i0^2) / 2, with the current's moments mu_k = int (t/h)^k i dt
+                        # (exact, tables mom) and v_d the cubic through its end values and slopes. The winding's
+                        # share stays the samples' trapezoid of R_i i^2, the load gets the rest (at a jump between
+                        # the bounds the current gives up L i^2 / 2 within microseconds, which the samples do not
+                        # see); the (k_f - k_e) i v_d part of the mechanical loss from the same int v_d i.
+                        hh = h_s if fine else dt
+                        for e in range(ne):
+                            qq = mom_el[e]
+                            if qq < 0 or absorbed[e]:
+                                continue
+                            j = int(mom_par[e, 2])
+                            # mu_k = int (t/h)^k i dt, k = 0..3
+                            for kq in range(4):
+                                row = 4 * qq + kq
+                                acc = 0.0
+                                for s in range(n):
+                                    acc += mom[tix, row, s] * xs0[s]
+                                for c in range(m):
+                                    acc += mom[tix, row, n + c] * ua[c] + mom[tix, row, n + m + c] * ub[c]
+                                for c in range(ng):
+                                    gw = gs[c] if foh[c] else g[c]
+                                    acc += mom[tix, row, n + 2 * m + c] * gw + mom[tix, row, n + 2 * m + ng + c] * g[c]
+                                mu[kq] = acc
+                            for c in range(ng):  # the channels as the step holds them, at its start
+                                gm[c] = gs[c] if foh[c] else g[c]
+                            i0 = _row(sr_ptr, sr_idx, sr_val, j, xs0, gsub0, n)
+                            i1 = _row(sr_ptr, sr_idx, sr_val, j, x, g, n)
+                            v0 = _row(sr_ptr, sr_idx, sr_val, nc + j, xs0, gsub0, n)
+                            v1 = _row(sr_ptr, sr_idx, sr_val, nc + j, x, g, n)
+                            d0 = _row(sr_ptr, sr_idx, sr_val, 2 * nc + j, xs0, gm, n)
+                            d1 = _row(sr_ptr, sr_idx, sr_val, 2 * nc + j, x, g, n)
+                            for c in range(m):
+                                d0 += mom_au[j, c] * ua[c]
+                                d1 += mom_au[j, c] * ub[c]
+                            # int v_d i with v_d the cubic through its values and slopes at the ends
+                            jv = (v0 * (mu[0] - 3.0 * mu[2] + 2.0 * mu[3]) + hh * d0 * (mu[1] - 2.0 * mu[2] + mu[3])
+                                  + v1 * (3.0 * mu[2] - 2.0 * mu[3]) + hh * d1 * (mu[3] - mu[2]))
+                            r_e0 = dRs0[e] + el_par[e, 2]  # the load's resistance at the (sub-)step's ends
+                            r_e1 = dR[e] + el_par[e, 2]
+                            r_i = el_par[e, 3]
+                            ci = pcoef[j, 7]
+                            # the circuit's dissipation minus the samples' trapezoid of it, to the load
+                            dh = (mom_par[e, 1] * jv - 0.5 * mom_par[e, 0] * (i1 * i1 - i0 * i0)
+                                  - 0.5 * hh * ((r_e0 + r_i) * i0 * i0 + (r_e1 + r_i) * i1 * i1))
+                            dmk = ci * (jv - 0.5 * hh * (i0 * v0 + i1 * v1))
+                            if fine:
+                                fine_int[j] += dh
+                                fine_int[4 * nc + j] += dmk
+                            else:  # booked once the step is not redone
+                                pend[j] += dh
+                                pend[4 * nc + j] += dmk
                     if fine:  # the trapezoid of the power terms over the sub-step
                         _power_terms(x, g, dR, el_aux, el_par, ub, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr,
                                      pu_idx, pu_val, yp, pcoef, p_b)
@@ -757,6 +840,13 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                         if cdig[e] != cdig_st[e]:  # a controlled load reached or left a bound
                             switched = True
                 if not switched:
+                    if has_mom:
+                        wk = 0.5 * (weight[k] + weight[k + 1])
+                        for rr in range(nt * nc):
+                            if pend[rr] != 0.0:
+                                corr_all[rr] += pend[rr]
+                                corr_mov[rr] += wk * pend[rr]
+                                pend[rr] = 0.0
                     if has_rect:
                         # Simpson's rule instead of the trapezoid for the electrical power terms over a step in which a bridge
                         # with a threshold conducts (see the docstring's last paragraph)
@@ -832,6 +922,9 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                     mode[e] = md_st[e]
                     dR[e] = dR_st[e]
                     cdig[e] = cdig_st[e]
+                if has_mom:
+                    for rr in range(nt * nc):
+                        pend[rr] = 0.0
                 fine = True
             for s in range(n):
                 out[k + 1, s] = x[s]

@@ -96,7 +96,22 @@ resistance sits at the same bound (``r_min`` or ``r_max``, where the
 clipped laws of skyhook type spend most of their time) at both ends of a
 step keeps it over the step, which uses the tables of the reference with
 that resistance (one per combination of loads at their bounds), the
-channel absorbed.
+channel absorbed. A step in which a controlled load with inductance reaches
+or leaves a bound (where the on/off laws jump) is redone in
+``CONTROL_SUBSTEPS`` (4) sub-steps by default, whatever ``SUBSTEPS``, as a
+clutch's is. And over a (sub-)step in which such a load is not at one bound
+throughout, its channel held linear, the circuit's dissipation is taken from
+the circuit's energy balance rather than the samples' trapezoid:
+:math:`L\\,di/dt = k_e v_d - (R_i + R_{ref}) i - g` gives
+:math:`\\int [(R_i + R_{ref}) i^2 + g\\,i]\\,dt = k_e \\int v_d\\,i\\,dt -
+L \\Delta(i^2)/2`, with the current's moments :math:`\\int (t/h)^k i\\,dt`,
+k = 0..3, exact (Van Loan tables beside the step's) and the drive velocity
+the cubic through its end values and slopes. The winding's share stays the
+trapezoid of :math:`R_i i^2` at the samples; the load gets the rest. At a
+jump from ``r_min`` to ``r_max`` the current, whose time constant falls to
+microseconds, gives up the inductance's energy :math:`L i^2/2` inside the
+step; the samples do not see it, and it does not fall with the step (it is
+the transient's energy, per jump).
 
 Consequences, each tested (``tests/test_nonlinear.py``):
 
@@ -113,7 +128,8 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   0.1 % of their range with a rectifier or a controlled load and to
   0.3–0.5 % with a motion rectifier, tyre lift-off (on a class F road) or
   damped bump stops (class E); the energy delivered to the load to 0.04 %
-  with the loads, 0.1 % with a motion rectifier or stops, 0.3 % with
+  with the loads (0.11 % for an on/off skyhook from a shorted to a nearly
+  open generator), 0.1 % with a motion rectifier or stops, 0.3 % with
   lift-off. The error falls as the square of the step where each channel's
   value is continuous in time (rectifier, motion rectifier, lift-off,
   undamped stops) and as the step where it jumps (the on/off character of
@@ -144,33 +160,24 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   bridge's channel, held linear over the step, let a current flow inside
   the step (zero only at the samples) whose work no power term books, and
   the samples' trapezoid cut the conducting pulses short; the steps in
-  which a bridge switches carried little of it. A controlled load leaves
-  the largest residual, where its channel :math:`(R_e - R_{ref}) i` is
-  held linear over a step: the refinement above makes the steps at a bound
-  exact, and what is left comes from the steps in which the controller
-  jumps between its bounds (on 40 s of WLTC class 3b at 86 km/h from
-  1180 s, class C road, loads from 0 to 1000 Ω at 1500 N·s/m, 500 Hz: the
-  ball screw and the rack-pinion within 0.1 % with each controller, the
-  cable drive's skyhook and groundhook 0.22–0.24 %; before it, skyhook
-  0.65–0.78 %). There the current, whose time constant falls to microseconds
-  at ``r_max``, gives up the inductance's energy :math:`L i^2/2` inside the
-  step, which the samples' trapezoid does not see: that residual does not
-  fall with the step (it is the transient's energy, per jump), and it is
-  largest for the cable drive's large currents at ``r_min``. Booking the
-  step's circuit energy exactly instead was tried and left out: with the
-  current's moments over each step whose channel is held linear (Van
-  Loan), :math:`\\int (R_i + R_{ref}) i^2 = k_e \\int v_d i - \\int g i -
-  L \\Delta(i^2)/2`, the drive velocity a cubic through its end values and
-  slopes, these audits close (the nine runs above within 0.061 %, the
-  cable drive's skyhook 0.018 %), but the harvest moves away from
-  solve_ivp (quarter car, class D road, 2 s at 72 km/h, the same loads,
-  500 Hz: the ball screw's skyhook +0.14 % → +0.40 %, groundhook
-  +0.06 % → +0.29 %). The linear hold splits a step's dissipation between
-  the load and the winding unlike the physical resistance does (most of
-  the shift sits in the steps inside the range, not at the jumps), so the
-  trapezoid of the physical powers at the samples stays the better
-  estimate of the harvest, and this residual measures the step's
-  approximation of the controlled circuit rather than a term left out.
+  which a bridge switches carried little of it. The controlled loads
+  (on 40 s of WLTC class 3b at 86 km/h from 1180 s, class C road, loads
+  from 0 to 1000 Ω at 1500 N·s/m, 500 Hz) close to 0.07 % with each
+  controller and each of the three designs (the samples' trapezoid alone,
+  the steps held whole: up to 0.24 %, the cable drive's skyhook and
+  groundhook), and on the whole cycle to 0.044 % (0.15–0.21 % for the
+  skyhooks and the cable drive's groundhook before), for about 2.7 s of CPU
+  per run instead of 1 s (a quarter of the steps are redone). Against
+  solve_ivp on the quarter car (class D road, 2 s at 72 km/h, the same
+  loads, 500 Hz) the harvest of the ball screw's skyhook is within 0.08 %
+  (0.14 % before), of its groundhook 0.02 % (0.06 %), of the
+  rack-pinion's 0.12 % (0.07 %) and 0.01 % (0.00 %). Taking the load's
+  share from the step's own current as well (:math:`R_{ref} \\int i^2 +
+  \\int g\\,i`) closes the audits too but moves the harvest from solve_ivp
+  by up to 0.2 % at 500 Hz (0.4 % without the sub-steps): the linear hold
+  of the channel misshapes the current inside the step, most in the steps
+  inside the range, so the winding's share comes from the current at the
+  samples.
 
 References
 ----------
@@ -223,6 +230,10 @@ SUBSTEPS = 1
 #: 1: a clutch switches a few times per wheel oscillation, and its step, held otherwise, leaves the largest
 #: audit residual of the passive elements; the runs with a motion rectifier cost about twice as much).
 CLUTCH_SUBSTEPS = 4
+#: Sub-steps of a step in which a controlled load with inductance reaches or leaves a bound of its range (redone
+#: so even with ``SUBSTEPS`` 1: there the on/off laws of skyhook type jump, and the linear hold of the channel over a
+#: whole step misplaces the jump; the controlled runs cost about twice as much).
+CONTROL_SUBSTEPS = 4
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
 assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
 _SPENT = ("harvested", "copper_loss", "diode_loss", "mechanical_loss", "cable_loss", "viscous_loss",
@@ -410,6 +421,18 @@ class NonlinearModel:
         for q, e in enumerate(ctrl):
             ctrl_unit[e] = (1 << len(rect)) * 3**q
         n_tab = (1 << len(rect)) * 3 ** len(ctrl)
+        # the controlled loads with inductance and a range: their current's moments over a step (the circuit's
+        # energy balance where the channel is held linear, see _k.integrate); mom_el[e] the element's block of
+        # four rows, mom_par[e] = (L, k_e, corner)
+        ctl_l = [e for e in ctrl if t["el_kind"][e] == _k.CTRL]
+        Cq = np.array([Sx[t["el_y"][e, 0]] for e in ctl_l]).reshape(len(ctl_l), n)
+        mom_el = np.full(t["el_kind"].size, -1, dtype=np.int64)
+        mom_par = np.zeros((t["el_kind"].size, 3))
+        for q, e in enumerate(ctl_l):
+            j = self.corners.index(self.element_labels[e].rsplit("_", 1)[1])
+            ld = self.nonlinear_info[j]["load"]
+            mom_el[e] = q
+            mom_par[e] = ld["inductance"], ld["emf_constant"], j
 
         def step_tables(h, index):
             A, B, E = self.A.copy(), self.B.copy(), self.E.copy()
@@ -433,14 +456,17 @@ class NonlinearModel:
             W0 = np.ascontiguousarray(G0[:, m:])
             W1 = np.ascontiguousarray(G1[:, m:])
             Wend = np.where(foh[None, :], W1, W0 + W1)
-            return disc, G0, G1, W0, Wend
+            return disc, G0, G1, W0, Wend, _current_moments(A, np.hstack([B, E]), Cq, h, m)
 
         # the elements whose switches redo a step in sub-steps: every element with SUBSTEPS > 1, else the clutches
         is_clutch = t["el_kind"] == _k.CLUTCH
+        is_ctl = np.zeros(is_clutch.size, dtype=np.bool_)
+        is_ctl[ctl_l] = True
         if SUBSTEPS > 1:
             nsub, el_sub = SUBSTEPS, np.ones(is_clutch.size, dtype=np.bool_)
         else:
-            nsub, el_sub = (CLUTCH_SUBSTEPS if is_clutch.any() else 1), is_clutch.copy()
+            nsub = max([1] + [CLUTCH_SUBSTEPS] * bool(is_clutch.any()) + [CONTROL_SUBSTEPS] * bool(is_ctl.any()))
+            el_sub = is_clutch | is_ctl
         steps = [step_tables(key, index) for index in range(n_tab)]
         # the sub-step's tables (the step's when no step is redone) and the half step's (Simpson's rule, used
         # where a bridge has a threshold; otherwise never read: the step's stand in)
@@ -448,7 +474,7 @@ class NonlinearModel:
         has_threshold = any(par[e, 0] > 0.0 for e in rect)
         halves = [step_tables(key / 2, index) for index in range(n_tab)] if has_threshold else steps
         tabs_m = steps + subs + halves
-        disc, G0, G1, W0, Wend = tabs_m[0]
+        disc, G0, G1, W0, Wend, _ = tabs_m[0]
         pc, pd, coef, _ = _power_rows(self)
         pz_ptr, pz_idx, pz_val = _csr(pc)
         pu_ptr, pu_idx, pu_val = _csr(pd)
@@ -456,11 +482,13 @@ class NonlinearModel:
         # states they and the open-circuit voltages read, the corners with a threshold bridge
         nc = len(self.corners)
         outs = list(_k.SUMMARY_OUTPUTS)
-        sr = np.vstack([pc[outs.index("current") * nc : (outs.index("current") + 1) * nc],
-                        pc[outs.index("drive_velocity") * nc : (outs.index("drive_velocity") + 1) * nc]])
-        assert not sr[:, n + ng :].any() and not pd[outs.index("current") * nc : (outs.index("current") + 1) * nc].any()
+        # (and the drive acceleration, for the controlled loads' exact booking, with its input rows mom_au)
+        blk = lambda q: slice(outs.index(q) * nc, (outs.index(q) + 1) * nc)
+        sr = np.vstack([pc[blk("current")], pc[blk("drive_velocity")], pc[blk("drive_acceleration")]])
+        assert not sr[:, n + ng :].any() and not pd[blk("current")].any() and not pd[blk("drive_velocity")].any()
+        mom_au = np.ascontiguousarray(pd[blk("drive_acceleration")])
         sr_ptr, sr_idx, sr_val = _csr(sr)
-        used = set(int(c) for c in sr_idx if c < n)
+        used = set(int(c) for c in np.nonzero(sr[: 2 * nc, :n].any(axis=0))[0])
         for e in rect:
             used |= set(int(c) for c in np.nonzero(Sx[t["el_y"][e, 1]])[0])
         sim_corner = np.zeros(nc, dtype=np.int64)
@@ -474,12 +502,13 @@ class NonlinearModel:
             PhiT=np.ascontiguousarray(np.stack([d.Phi.T for d, *_ in tabs_m])),
             G0T=np.ascontiguousarray(np.stack([g0[:, :m].T for _, g0, *_ in tabs_m])),
             G1T=np.ascontiguousarray(np.stack([g1[:, :m].T for _, _, g1, *_ in tabs_m])),
-            W0T=np.ascontiguousarray(np.stack([w0.T for *_, w0, _ in tabs_m])),
-            WendT=np.ascontiguousarray(np.stack([we.T for *_, we in tabs_m])),
+            W0T=np.ascontiguousarray(np.stack([tb[3].T for tb in tabs_m])),
+            WendT=np.ascontiguousarray(np.stack([tb[4].T for tb in tabs_m])),
             foh=foh,
             sx_ptr=sx_ptr, sx_idx=sx_idx, sx_val=sx_val,
             su_ptr=su_ptr, su_idx=su_idx, su_val=su_val,
-            Gy=np.ascontiguousarray(np.stack([Sx @ we for *_, we in tabs_m])),
+            Gy=np.ascontiguousarray(np.stack([Sx @ tb[4] for tb in tabs_m])),
+            moments=(np.ascontiguousarray(np.stack([tb[5] for tb in tabs_m])), mom_el, mom_par, mom_au),
             el_kind=t["el_kind"],
             el_ch=t["el_ch"],
             el_y=t["el_y"],
@@ -495,6 +524,45 @@ class NonlinearModel:
         )
         self._cache[key] = tabs
         return tabs
+
+
+def _current_moments(A, BE, Cq, h, m, order=4):
+    """The moments of the currents ``Cq x`` over a step of ``h`` with inputs linear over it (Van Loan).
+
+    For ``dx/dt = A x + BE w(t)``, ``w`` linear from ``w0`` to ``w1`` over the
+    step, returns the rows (order nq, n + 2 p): row ``order q + k`` gives
+    :math:`\\int_0^h (t/h)^k\\, i_q\\,dt` (``k`` < ``order``) over
+    ``[x0, u0, u1, g0, g1]`` (``w = [u, g]``, ``u`` the first ``m``). The
+    augmented system ``[x, w, dw/dt, q_1, ..., q_order]`` with
+    ``q_1' = Cq x`` and ``q_{r+1}' = q_r`` gives
+    :math:`q_r(h) = \\int_0^h (h - t)^{r-1} i\\,dt / (r-1)!`, from which the
+    powers of ``t/h`` follow by the binomial theorem.
+    """
+    from math import comb, factorial
+
+    n, p = BE.shape
+    nq = Cq.shape[0]
+    if nq == 0:
+        return np.zeros((0, n + 2 * p))
+    o = n + 2 * p
+    N = o + order * nq
+    M = np.zeros((N, N))
+    M[:n, :n] = A
+    M[:n, n : n + p] = BE
+    M[n : n + p, n + p : o] = np.eye(p)
+    M[o : o + nq, :n] = Cq
+    for r in range(1, order):
+        M[o + r * nq : o + (r + 1) * nq, o + (r - 1) * nq : o + r * nq] = np.eye(nq)
+    X = lti._expm_one_blas_thread(M * h)
+    # nu_r = int (1 - t/h)^r i dt, r = 0..order-1
+    nu = [X[o + r * nq : o + (r + 1) * nq, :o] * (factorial(r) / h**r) for r in range(order)]
+    out = np.empty((order * nq, n + 2 * p))
+    for k in range(order):
+        Q = sum(comb(k, r) * (-1) ** r * nu[r] for r in range(k + 1))
+        cx, cw, cd = Q[:, :n], Q[:, n : n + p], Q[:, n + p :]
+        w0, w1 = cw - cd / h, cd / h  # dw/dt = (w1 - w0) / h
+        out[k::order] = np.hstack([cx, w0[:, :m], w1[:, :m], w0[:, m:], w1[:, m:]])
+    return out
 
 
 def _power_rows(model: "NonlinearModel"):
@@ -1085,13 +1153,14 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         and the energies move by parts in 1e7); ``active_set_iterations``;
         ``switching_steps``: the steps in which an element's mode changed;
         ``substepped_steps``: the steps redone in sub-steps (every switch
-        with ``SUBSTEPS`` > 1, a clutch's with ``CLUTCH_SUBSTEPS``);
-        ``quadrature_correction`` and
+        with ``SUBSTEPS`` > 1, a clutch's with ``CLUTCH_SUBSTEPS``, a
+        controlled load's reaching or leaving a bound with
+        ``CONTROL_SUBSTEPS``); ``quadrature_correction`` and
         ``quadrature_correction_moving`` (len(POWER_TERMS), nc), J: the power
         terms' integrals where the integrator refines them (sub-steps,
-        Simpson's rule) minus the samples' trapezoid over the same steps, over
-        every step and weighted by the step's moving flag (the run's energies
-        and means add them).
+        Simpson's rule, a controlled circuit's energy balance) minus the
+        samples' trapezoid over the same steps, over every step and weighted
+        by the step's moving flag (the run's energies and means add them).
     """
     u = np.ascontiguousarray(np.asarray(u, dtype=float))
     n, m = model.B.shape
@@ -1131,7 +1200,7 @@ def propagate(model: NonlinearModel, u, dt: float, z0=None, modes0=None, moving=
         tabs["sx_idx"], tabs["sx_val"], tabs["su_ptr"], tabs["su_idx"], tabs["su_val"], tabs["Gy"], u, x0, g0,
         modes0, tabs["el_kind"], tabs["el_ch"], tabs["el_y"], tabs["el_par"], tabs["el_aux"], out, modes, stats,
         tabs["nsub"], tabs["rect_bit"], *tabs["power_rows"], tabs["pcoef"], float(dt), weight,
-        *tabs["simpson"], tabs["ctrl_unit"], tabs["el_sub"])
+        *tabs["simpson"], tabs["ctrl_unit"], tabs["el_sub"], *tabs["moments"])
     nc = len(model.corners)
     return out, modes, dict(unconverged_steps=int(stats[0]), active_set_iterations=int(stats[1]),
                             switching_steps=int(stats[2]), substepped_steps=int(stats[3]),

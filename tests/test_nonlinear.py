@@ -118,6 +118,9 @@ ELEMENTS = {
     "skyhook": (replace(BS, load=ControlledLoad("skyhook", 0.5, 50.0, gain=2000.0)), None, "D", 3e-3, 5e-2, 2e-3),
     "groundhook": (replace(RP, load=ControlledLoad("groundhook", 1.0, 60.0, gain=2000.0)), None, "D", 3e-3, 5e-2,
                    2e-3),
+    # on/off: the loads chapter's range, from a shorted to a nearly open generator
+    "skyhook_on_off": (replace(BS, load=ControlledLoad("skyhook", 0.0, 1000.0, gain=1500.0)), None, "D", 3e-3, 5e-2,
+                       2e-3),
     "hybrid_without_inductance": (replace(BS, generator=NO_L, load=ControlledLoad("hybrid", 0.5, 50.0)), None, "D",
                                   3e-3, None, 2e-3),
     "motion_rectifier": (replace(BS, motion_rectifier=MotionRectifier(drag=1e-4)), None, "D", 5e-3, 2e-2, 2e-3),
@@ -267,6 +270,46 @@ def test_a_clutch_switching_is_sub_stepped_by_default_and_closes_the_audit(monke
     assert held.meta["substepped_steps"] == 0
     res, res_held = (abs(x.energy_audit()["relative_residual"]) for x in (r, held))
     assert res < 5e-4 and res < res_held / 3, (res, res_held)
+
+
+def test_the_current_moments_are_the_integrals_of_the_propagated_current():
+    # the tables behind the controlled loads' exact booking: int (t/h)^k i dt over a step with inputs linear over
+    # it, against the same step propagated in 2,000 sub-steps and integrated by Simpson's rule
+    rng = np.random.default_rng(7)
+    n, p, m, h = 5, 3, 2, 2e-3
+    A = rng.normal(size=(n, n)) * 300.0 - 2000.0 * np.eye(n)  # a stiff and a slow part, as a circuit and a body
+    BE = rng.normal(size=(n, p)) * 50.0
+    Cq = rng.normal(size=(2, n))
+    mom = nonlinear._current_moments(A, BE, Cq, h, m)
+    x0, w0, w1 = rng.normal(size=n), rng.normal(size=p), rng.normal(size=p)
+    z = np.concatenate([x0, w0[:m], w1[:m], w0[m:], w1[m:]])
+    K = 2000
+    disc = lti.discretize_foh(A, BE, np.eye(n), np.zeros((n, p)), h / K)
+    x, xs = x0, [x0]
+    for k in range(K):
+        wa, wb = w0 + (w1 - w0) * k / K, w0 + (w1 - w0) * (k + 1) / K
+        x = disc.Phi @ x + disc.Gamma0 @ wa + disc.Gamma1 @ wb
+        xs.append(x)
+    t = np.linspace(0.0, h, K + 1)
+    cur = np.array(xs) @ Cq.T
+    for q in range(2):
+        for k in range(4):
+            f = (t / h) ** k * cur[:, q]
+            simpson = h / K / 3 * (f[0] + f[-1] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum())
+            assert mom[4 * q + k] @ z == pytest.approx(simpson, rel=1e-9, abs=1e-12 * h * np.abs(cur).max())
+
+
+@pytest.mark.parametrize("controller", ["skyhook", "groundhook"])
+def test_an_on_off_controller_s_audit_closes_with_its_circuit_booked_exactly(controller):
+    # the cable drive between a shorted and a nearly open generator, the loads chapter's range: the current gives
+    # up L i^2 / 2 within microseconds at each jump, which the samples' trapezoid alone missed (0.22-0.24 % here)
+    cyc = load_cycle("wltc_class3b").slice(1180.0, 1220.0)
+    dev = replace(PAPER_DESIGNS["cable_drive"], load=ControlledLoad(controller, 0.0, 1000.0, gain=1500.0))
+    r = simulate(TWIZY_45, dev, cyc, road_class="C", seed=1)
+    assert r.meta["substepped_steps"] > 0  # the steps that reach or leave a bound, redone in CONTROL_SUBSTEPS
+    a = r.energy_audit()
+    assert abs(a["relative_residual"]) < 1e-3, a
+    assert a["copper_loss"] > 0 and a["harvested"] > 0
 
 
 def test_near_threshold_the_audit_closes_to_a_tenth_of_a_percent_at_500_hz(near_threshold_runs):
