@@ -166,8 +166,9 @@ Consequences, each tested (``tests/test_nonlinear.py``):
   controller and each of the three designs (the samples' trapezoid alone,
   the steps held whole: up to 0.24 %, the cable drive's skyhook and
   groundhook), and on the whole cycle to 0.044 % (0.15–0.21 % for the
-  skyhooks and the cable drive's groundhook before), for about 2.7 s of CPU
-  per run instead of 1 s (a quarter of the steps are redone). Against
+  skyhooks and the cable drive's groundhook before), at two to three times
+  the CPU of a run without the sub-steps (a quarter of the steps are redone;
+  ``benchmarks/README.md`` has the times). Against
   solve_ivp on the quarter car (class D road, 2 s at 72 km/h, the same
   loads, 500 Hz) the harvest of the ball screw's skyhook is within 0.08 %
   (0.14 % before), of its groundhook 0.02 % (0.06 %), of the
@@ -232,7 +233,7 @@ SUBSTEPS = 1
 CLUTCH_SUBSTEPS = 4
 #: Sub-steps of a step in which a controlled load with inductance reaches or leaves a bound of its range (redone
 #: so even with ``SUBSTEPS`` 1: there the on/off laws of skyhook type jump, and the linear hold of the channel over a
-#: whole step misplaces the jump; the controlled runs cost about twice as much).
+#: whole step misplaces the jump; the controlled runs cost two to three times as much).
 CONTROL_SUBSTEPS = 4
 #: The terms that leave the suspension for good: with ``stored`` they balance the input.
 assert POWER_TERMS == _k.SUMMARY_TERMS, "ehsa.nonlinear and its summary kernel disagree"
