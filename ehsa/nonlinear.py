@@ -466,7 +466,7 @@ class NonlinearModel:
         if SUBSTEPS > 1:
             nsub, el_sub = SUBSTEPS, np.ones(is_clutch.size, dtype=np.bool_)
         else:
-            nsub = max([1] + [CLUTCH_SUBSTEPS] * bool(is_clutch.any()) + [CONTROL_SUBSTEPS] * bool(is_ctl.any()))
+            nsub = max(CLUTCH_SUBSTEPS if is_clutch.any() else 1, CONTROL_SUBSTEPS if is_ctl.any() else 1)
             el_sub = is_clutch | is_ctl
         steps = [step_tables(key, index) for index in range(n_tab)]
         # the sub-step's tables (the step's when no step is redone) and the half step's (Simpson's rule, used
