@@ -454,7 +454,11 @@ def test_a_plain_rerun_resumes_an_interrupted_run(tmp_path):
 
     work = _copy_workflow(tmp_path, _merged_test_config())
     target = "results/doe/ball_screw/pareto.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "1", target], cwd=work,
+    # Ctrl-C's handler set first: a process started in the background of a non-interactive shell inherits SIGINT
+    # ignored, and Python then installs none (the signal would be lost, the job would run to its end)
+    snakemake_ctrl_c = ("import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+                        "sys.argv[0] = 'snakemake'; runpy.run_module('snakemake', run_name='__main__')")
+    proc = subprocess.Popen([sys.executable, "-c", snakemake_ctrl_c, "--cores", "1", target], cwd=work,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Snakemake marks a running job's output in .snakemake/incomplete/<urlsafe base64 of its path>: wait for the
     # DOE job's own marker (the jobs before it are short, and one that ends between any marker's appearance and
