@@ -56,7 +56,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pyDOE3
-import statsmodels.api as sm
+# the OLS class itself, not statsmodels.api (which imports all of statsmodels: 0.7 s more on every
+# Snakemake start, whose DOE check imports this module)
+from statsmodels.regression.linear_model import OLS
 from statsmodels.tools.sm_exceptions import SingularMatrixWarning
 from scipy import stats
 
@@ -811,7 +813,7 @@ def analyze(
     with warnings.catch_warnings():
         # rank deficiency is reported below as an error naming the likely cause
         warnings.simplefilter("ignore", SingularMatrixWarning)
-        model = sm.OLS(pd.Series(y, index=design.index), M).fit()
+        model = OLS(pd.Series(y, index=design.index), M).fit()
     if model.model.rank < M.shape[1]:
         raise ValueError(
             "model matrix is rank deficient (blocks confounded with terms?); "

@@ -3,6 +3,15 @@
 from ehsa.vehicle import CORNERS
 
 
+def schema_properties(path) -> dict:
+    """The ``properties`` of the config schema at ``path`` (libyaml's parser where PyYAML has it: the
+    pure-Python one takes 0.6 s over the 50 kB schema)."""
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        return yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))["properties"]
+
+
 def parameter_rows(annotations: dict, values: dict, given: dict, **extra) -> list[dict]:
     """One row per numeric parameter, with the schema's symbol, units and description.
 

@@ -1,15 +1,13 @@
 """Tables 1–2: the vehicle and the generator of the config, as the library builds them."""
 
-from _parameters import parameter_rows
+from _parameters import parameter_rows, schema_properties
 from _study import build_generator, build_vehicle, log_to
 
 log = log_to(snakemake)
 
 import pandas as pd
-import yaml
 
-with open(snakemake.input.schema) as fh:
-    schema = yaml.safe_load(fh)["properties"]
+schema = schema_properties(snakemake.input.schema)
 
 
 cfg = snakemake.config

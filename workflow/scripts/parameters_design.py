@@ -1,17 +1,15 @@
 """Tables 4–6: one technology's design of the config, as the library builds it, with derived quantities."""
 
-from _parameters import parameter_rows
+from _parameters import parameter_rows, schema_properties
 from _study import build_harvester, log_to
 
 log = log_to(snakemake)
 
 import pandas as pd
-import yaml
 
 from ehsa.designs import derived_quantities
 
-with open(snakemake.input.schema) as fh:
-    schema = yaml.safe_load(fh)["properties"]
+schema = schema_properties(snakemake.input.schema)
 
 cfg = snakemake.config
 technology = snakemake.wildcards.technology
