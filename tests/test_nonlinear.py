@@ -525,6 +525,39 @@ print(h.hexdigest())
 """
 
 
+def _numba_callees(kernel):
+    """Name -> dispatcher of every numba function ``kernel`` calls through its module's globals, recursively."""
+    from numba.core.registry import CPUDispatcher
+
+    found = {}
+
+    def visit(fn):
+        for name in fn.py_func.__code__.co_names:
+            obj = fn.py_func.__globals__.get(name)
+            if isinstance(obj, CPUDispatcher) and name not in found:
+                found[name] = obj
+                visit(obj)
+
+    visit(kernel)
+    return found
+
+
+# Reached through the inline copy of the linear pass's weighted_block, whose own callee it is: compiled on its
+# own, not inlined (inlining it would change the linear pass's machine code). The test below covers it.
+_NOT_INLINED = {"summary_pass": {"_weighted_states_4"}}
+
+
+@pytest.mark.parametrize("kernel", ["integrate", "summary_pass"])
+def test_the_nonlinear_kernels_inline_their_callees(kernel):
+    # what keeps their bits independent of the compile history (ehsa._kernels_nonlinear); a new callee must be
+    # inline="always" too
+    from ehsa import _kernels_nonlinear as kern
+
+    callees = _numba_callees(getattr(kern, kernel))
+    assert callees, f"{kernel} calls no numba function: this test no longer reads its callees"
+    assert {n for n, d in callees.items() if d.targetoptions.get("inline") != "always"} == _NOT_INLINED.get(kernel, set())
+
+
 def test_nonlinear_bits_do_not_depend_on_what_a_process_compiled_before(tmp_path):
     # a hybrid controlled load (the case study's variants table differed by one ulp between two checkouts): two
     # processes, each compiling every kernel into its own empty numba cache, one after compiling the kernels'
