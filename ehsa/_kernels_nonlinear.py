@@ -111,42 +111,6 @@ def _invert(K, Kinv, na):
     return True
 
 
-@numba.njit(cache=True, nogil=True, boundscheck=False)
-def _solve_dense(K, r, na):
-    """Solve ``K[:na, :na] s = r[:na]`` in place (partial pivoting); False if singular."""
-    for col in range(na):
-        p = col
-        best = abs(K[col, col])
-        for row in range(col + 1, na):
-            v = abs(K[row, col])
-            if v > best:
-                best = v
-                p = row
-        if best == 0.0:
-            return False
-        if p != col:
-            for c2 in range(na):
-                t = K[col, c2]
-                K[col, c2] = K[p, c2]
-                K[p, c2] = t
-            t = r[col]
-            r[col] = r[p]
-            r[p] = t
-        piv = K[col, col]
-        for row in range(col + 1, na):
-            f = K[row, col] / piv
-            if f != 0.0:
-                for c2 in range(col, na):
-                    K[row, c2] -= f * K[col, c2]
-                r[row] -= f * r[col]
-    for col in range(na - 1, -1, -1):
-        s = r[col]
-        for c2 in range(col + 1, na):
-            s -= K[col, c2] * r[c2]
-        r[col] = s / K[col, col]
-    return True
-
-
 @numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef,
                  p):
