@@ -56,8 +56,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pyDOE3
-# the OLS class itself, not statsmodels.api (which imports all of statsmodels: 0.7 s more on every
-# Snakemake start, whose DOE check imports this module)
+# the OLS class itself, not statsmodels.api, which imports all of statsmodels: the workflow's main process
+# imports this module for its DOE check on every Snakemake run
 from statsmodels.regression.linear_model import OLS
 from statsmodels.tools.sm_exceptions import SingularMatrixWarning
 from scipy import stats

@@ -34,8 +34,8 @@ CYCLES = [c["name"] for c in config["cycles"]]
 # The technologies the study runs: config['technologies'], else every one of `designs`;
 # in the schema's order whatever the order of the config's keys (a --configfile
 # merged over config/config.yaml reorders them), so that no rule's params move.
-# (libyaml's parser where PyYAML has it: the pure-Python one takes 0.6 s over the 50 kB schema,
-# on every Snakemake start, the jobs' own included)
+# (libyaml's parser where PyYAML has it, about 9 times faster over the 50 kB schema than the pure-Python
+# one: every Snakemake start reads it, the jobs' own included)
 _SCHEMA_TECHNOLOGIES = list(
     yaml.load(Path(workflow.source_path("../schemas/config.schema.yaml")).read_text(encoding="utf-8"),
               Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))["properties"]["designs"]["properties"]

@@ -4,8 +4,8 @@ from ehsa.vehicle import CORNERS
 
 
 def schema_properties(path) -> dict:
-    """The ``properties`` of the config schema at ``path`` (libyaml's parser where PyYAML has it: the
-    pure-Python one takes 0.6 s over the 50 kB schema)."""
+    """The ``properties`` of the config schema at ``path`` (libyaml's parser where PyYAML has it, about 9
+    times faster than the pure-Python one over the 50 kB schema)."""
     import yaml
 
     with open(path, encoding="utf-8") as fh:
