@@ -268,6 +268,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     y = np.empty(ny)
     yh = np.empty(ny)
     F = np.empty((BLOCK, n))
+    F1 = np.empty((BLOCK, n))
     K = np.empty((ng, ng))
     Kinv = np.empty((ng, ng))
     kinv_mode = np.zeros(ne, dtype=np.int64)
@@ -356,7 +357,10 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
         nb = k1 - k0
         # input forcing of the block's steps: Gamma0 u[k] + Gamma1 u[k+1]
         np.dot(u[k0:k1], G0T[0], F[:nb])
-        F[:nb] += np.dot(u[k0 + 1 : k1 + 1], G1T[0])
+        np.dot(u[k0 + 1 : k1 + 1], G1T[0], F1[:nb])
+        for kk in range(nb):  # element by element: an array assignment makes numba compile its shape-error text
+            for i in range(n):
+                F[kk, i] += F1[kk, i]
         for kk in range(nb):
             k = k0 + kk
             for i in range(n):
