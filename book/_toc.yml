@@ -39,4 +39,5 @@ parts:
           - file: api/inputs
           - file: api/experiments
           - file: api/studies
+          - file: api/running
       - file: bibliography

@@ -54,7 +54,7 @@ _EXPORTS = {
 #: The public modules, in layer order (each imports only modules before it; see the book's developer chapter).
 _MODULES = ("generator", "loads", "clutch", "harvesters", "linear_generator", "hydraulic", "designs", "vehicle",
             "limits", "model", "powers", "lti", "cycles", "road", "metrics", "nonlinear", "sampling", "simulation",
-            "spectral", "analysis", "sweep", "compare", "doe", "sizing", "tradeoff", "load_study")
+            "spectral", "analysis", "sweep", "compare", "doe", "sizing", "tradeoff", "load_study", "warmup")
 
 
 def __getattr__(name):
