@@ -393,7 +393,9 @@ def _copy_workflow(tmp_path, config=None):
 
 
 def run(work, *args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", *args], cwd=work,
+    # --no-hooks: without the kernels' warm-up before the first job (common.smk's onstart), which these checks of
+    # the rules do not need; the jobs load the kernels from numba's cache, or compile the few they call
+    return subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--no-hooks", *args], cwd=work,
                           capture_output=True, text=True, timeout=timeout)
 
 
@@ -458,7 +460,7 @@ def test_a_plain_rerun_resumes_an_interrupted_run(tmp_path):
     # ignored, and Python then installs none (the signal would be lost, the job would run to its end)
     snakemake_ctrl_c = ("import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
                         "sys.argv[0] = 'snakemake'; runpy.run_module('snakemake', run_name='__main__')")
-    proc = subprocess.Popen([sys.executable, "-c", snakemake_ctrl_c, "--cores", "1", target], cwd=work,
+    proc = subprocess.Popen([sys.executable, "-c", snakemake_ctrl_c, "--cores", "1", "--no-hooks", target], cwd=work,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Snakemake marks a running job's output in .snakemake/incomplete/<urlsafe base64 of its path>: wait for the
     # DOE job's own marker (the jobs before it are short, and one that ends between any marker's appearance and
@@ -495,7 +497,8 @@ def test_the_rule_graph_needs_no_graphviz_and_is_reproducible(tmp_path):
     import os
 
     env = {**os.environ, "PATH": f"{shim}{os.pathsep}{os.environ['PATH']}"}
-    result = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "results/workflow/rulegraph.svg"],
+    result = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--no-hooks",
+                             "results/workflow/rulegraph.svg"],
                             cwd=work, capture_output=True, text=True, timeout=300, env=env)
     assert result.returncode == 0, result.stderr[-3000:]
     dot = (work / "results/workflow/rulegraph.dot").read_text()

@@ -894,3 +894,28 @@ def repair_damaged_results():
 
 repair_damaged_results()
 
+
+def warm_up_processes():
+    """How many warm-up groups at a time: the run's cores, at most this machine's (a cluster's head node)."""
+    from snakemake.exceptions import WorkflowError
+
+    try:
+        cores = int(workflow.cores)
+    except WorkflowError:  # a cluster run given --jobs only: the jobs run elsewhere
+        cores = os.cpu_count() or 1
+    return max(1, min(cores, os.cpu_count() or 1))
+
+
+# Before the first job, in this process: the simulators' kernels compiled once, their groups side by side
+# on the run's cores (ehsa.warmup), instead of by each of the first jobs that need them (on an empty numba
+# cache those each spend one to two minutes compiling the same kernels). With the cache warm it loads them,
+# a few seconds. Snakemake runs this hook only when there are jobs to run (not for --dry-run or --lint);
+# --no-hooks skips it.
+onstart:
+    from ehsa.warmup import warm_up_all
+
+    print("Compiling the simulators' kernels (or loading them from numba's cache): logs/warmup/", flush=True)
+    for group, status in warm_up_all(warm_up_processes(), log_dir="logs/warmup").items():
+        if status != 0:
+            print(f"warning: the kernels' warm-up {group} failed (exit {status}): logs/warmup/{group}.log; "
+                  "the jobs compile their own", file=sys.stderr, flush=True)
