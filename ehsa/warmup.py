@@ -18,7 +18,7 @@ signature: an array's dtype, dimension, layout and whether it is
 read-only); a kernel that a later run reaches with another signature is
 compiled by that run, as without a warm-up. Nothing here changes a result:
 the kernels' callees are inlined, so a kernel's machine code does not
-depend on which process compiled it first (:mod:`ehsa._kernels_nonlinear`).
+depend on which process compiled it first (the note on inlining in ``ehsa/_kernels_nonlinear.py``).
 
 From a shell: ``python -m ehsa.warmup`` warms every group up, two at a time
 (``--processes N``); ``python -m ehsa.warmup GROUP`` one group in this
