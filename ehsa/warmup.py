@@ -37,8 +37,8 @@ import pandas as pd
 
 __all__ = ["KERNEL_GROUPS", "warm_up", "warm_up_all"]
 
-#: The groups of :func:`warm_up`, the longest to compile first: each compiles in one to two minutes on an empty
-#: cache, and groups warmed up side by side compile different kernels.
+#: The groups of :func:`warm_up`, the longest to compile first. Each compiles in one to two minutes on an empty
+#: cache; groups warmed up side by side compile different kernels.
 KERNEL_GROUPS = ("streaming", "nonlinear", "states")
 
 _MODULES = ("_kernels_cycles", "_kernels_road", "_kernels_lti", "_kernels_simulation", "_kernels_spectral",
@@ -63,12 +63,13 @@ def _streaming_calls() -> None:
     from .sweep import SweepPoint, run_batch
     from .vehicle import TWIZY_45
 
-    cycle, records = _records()
+    cycle, (long, short) = _records()
     design = PAPER_DESIGNS["ball_screw"]
-    for record in records[1:]:
-        for wheel_input in ("physical", "paper"):
-            run_batch({"design": design, "baseline": ViscousDamper(1500.0)}, TWIZY_45, {"c": record},
-                      [SweepPoint("c", "C", 0, wheel_input)], metrics="full")
+    # the one-pass scheme's start states (ehsa.lti._modal_power) on the long record; the rest on the short one
+    run_batch({"design": design}, TWIZY_45, {"c": long}, [SweepPoint("c", "C", 0, "physical")], metrics="full")
+    for wheel_input in ("physical", "paper"):
+        run_batch({"design": design, "baseline": ViscousDamper(1500.0)}, TWIZY_45, {"c": short},
+                  [SweepPoint("c", "C", 0, wheel_input)], metrics="full")
     cycle_mean_powers(TWIZY_45, design, cycle)
     time_s = np.arange(0.0, 2.0, 0.002)  # writable, as a user's own times are
     cycle.kinematics_at(time_s)
@@ -148,9 +149,9 @@ def warm_up(group: str) -> pd.DataFrame:
 
     Examples
     --------
-    >>> table = warm_up("nonlinear")  # doctest: +SKIP
-    >>> table.set_index("kernel").loc["_kernels_nonlinear.integrate", "signatures"]  # doctest: +SKIP
-    1
+    >>> table = warm_up("states")  # doctest: +SKIP
+    >>> list(table.columns)  # doctest: +SKIP
+    ['kernel', 'signatures', 'compiled', 'loaded']
     """
     if group not in _CALLS:
         raise ValueError(f"group must be one of {KERNEL_GROUPS}, got {group!r}")
@@ -197,6 +198,12 @@ def warm_up_all(processes: int = 2, groups=KERNEL_GROUPS, *, log_dir=None) -> di
         Group → the exit status of its process (0: warmed up). A failed
         group is not an error here: a run that needs its kernels compiles
         them, and fails there with the simulator's own message.
+
+    Raises
+    ------
+    ValueError
+        For ``processes`` below 1 or a group not in :data:`KERNEL_GROUPS`
+        (before any process starts).
     """
     import subprocess
 
