@@ -37,9 +37,10 @@ import pandas as pd
 
 __all__ = ["KERNEL_GROUPS", "warm_up", "warm_up_all"]
 
-#: The groups of :func:`warm_up`, the longest to compile first. Each compiles in one to two minutes on an empty
-#: cache; groups warmed up side by side compile different kernels.
-KERNEL_GROUPS = ("streaming", "nonlinear", "states")
+#: The groups of :func:`warm_up`, the longest to compile first. Each compiles in up to two minutes on an empty
+#: cache; groups warmed up side by side compile different kernels. The case study needs all but ``"sweep"``,
+#: which a sweep (``config/sweep.yaml``) adds.
+KERNEL_GROUPS = ("streaming", "sweep", "nonlinear", "states")
 
 _MODULES = ("_kernels_cycles", "_kernels_road", "_kernels_lti", "_kernels_simulation", "_kernels_spectral",
             "_kernels_nonlinear")
@@ -101,7 +102,21 @@ def _nonlinear_calls() -> None:
     r.mean_powers(), r.ride_metrics(), r.energy_audit()
 
 
-_CALLS = {"streaming": _streaming_calls, "nonlinear": _nonlinear_calls, "states": _states_calls}
+def _sweep_calls() -> None:
+    """The sweep's batch jobs: every class of a seed from one pair of propagations
+    (``run_batch(..., superpose_classes=True)``), two seeds (the second reads the first's response to the
+    cycle's accelerations), on the long record and the short one."""
+    from .harvesters import PAPER_DESIGNS, ViscousDamper
+    from .sweep import run_batch, sweep_points
+    from .vehicle import TWIZY_45
+
+    for record in _records()[1]:
+        run_batch({"design": PAPER_DESIGNS["ball_screw"], "baseline": ViscousDamper(1500.0)}, TWIZY_45,
+                  {"c": record}, sweep_points(["c"], ["B", "C"], [0, 1], ["physical"]), superpose_classes=True)
+
+
+_CALLS = {"streaming": _streaming_calls, "sweep": _sweep_calls, "nonlinear": _nonlinear_calls,
+          "states": _states_calls}
 
 
 def _dispatchers():
@@ -124,12 +139,14 @@ def warm_up(group: str) -> pd.DataFrame:
 
     Parameters
     ----------
-    group : {"streaming", "nonlinear", "states"}
+    group : {"streaming", "sweep", "nonlinear", "states"}
         ``"streaming"``: the batch jobs' streaming pass (on a long and a
         short record, both wheel inputs), the spectral estimate, the roads
         and the cycles' kinematics. ``"nonlinear"``: the nonlinear
         integrator and its summaries' pass. ``"states"``: the propagation
         that keeps the states and the summaries computed from them.
+        ``"sweep"``: the sweep's batch pass, the road classes of a seed
+        superposed.
 
     Returns
     -------

@@ -10,7 +10,7 @@ from ehsa.cycles import load_cycle
 from ehsa.harvesters import PAPER_DESIGNS, ViscousDamper
 from ehsa.loads import ControlledLoad, RectifierBattery
 from ehsa.simulation import simulate
-from ehsa.sweep import SweepPoint, run_batch
+from ehsa.sweep import SweepPoint, run_batch, sweep_points
 from ehsa.vehicle import TWIZY_45
 
 
@@ -25,6 +25,9 @@ def _full_cycle_runs(group):
         run_batch({"rp": PAPER_DESIGNS["rack_pinion"], "baseline": ViscousDamper(1500.0)}, TWIZY_45,
                   {"wltc": cycle}, [SweepPoint("wltc", "D", 3, "paper"), SweepPoint("wltc", "B", 4, "physical")],
                   metrics="full")
+    elif group == "sweep":
+        run_batch({"cd": PAPER_DESIGNS["cable_drive"], "baseline": ViscousDamper(1500.0)}, TWIZY_45,
+                  {"wltc": cycle}, sweep_points(["wltc"], ["A", "D"], [3, 4], ["paper"]), superpose_classes=True)
     elif group == "states":
         for record in (cycle, cycle.slice(300.0, 310.0)):
             r = simulate(TWIZY_45, PAPER_DESIGNS["cable_drive"], record, road_class="D", seed=2, keep_states=True)
@@ -46,7 +49,7 @@ def test_after_a_warm_up_the_runs_it_stands_for_compile_nothing_new(group):
     assert set(table.columns) == {"kernel", "signatures", "compiled", "loaded"}
     warmed = _signatures()
     expected = {"streaming": "_kernels_simulation.streaming_pass", "states": "_kernels_lti.chunks",
-                "nonlinear": "_kernels_nonlinear.integrate"}[group]
+                "nonlinear": "_kernels_nonlinear.integrate", "sweep": "_kernels_simulation.superposed_pass"}[group]
     assert warmed[expected], f"the {group} warm-up did not compile {expected}"
     _full_cycle_runs(group)
     new = {name: sigs - warmed[name] for name, sigs in _signatures().items() if sigs - warmed[name]}

@@ -909,13 +909,14 @@ def warm_up_processes():
 # Before the first job, in this process: the simulators' kernels compiled once, their groups side by side
 # on the run's cores (ehsa.warmup), instead of by each of the first jobs that need them (on an empty numba
 # cache those each spend one to two minutes compiling the same kernels). With the cache warm it loads them,
-# a few seconds. Snakemake runs this hook only when there are jobs to run (not for --dry-run or --lint);
-# --no-hooks skips it.
+# a few seconds. The sweep's superposed pass only when the config has a sweep. Snakemake runs this hook
+# only when there are jobs to run (not for --dry-run or --lint); --no-hooks skips it.
 onstart:
-    from ehsa.warmup import warm_up_all
+    from ehsa.warmup import KERNEL_GROUPS, warm_up_all
 
     print("Compiling the simulators' kernels (or loading them from numba's cache): logs/warmup/", flush=True)
-    for group, status in warm_up_all(warm_up_processes(), log_dir="logs/warmup").items():
+    groups = [group for group in KERNEL_GROUPS if group != "sweep" or SWEEP]
+    for group, status in warm_up_all(warm_up_processes(), groups, log_dir="logs/warmup").items():
         if status != 0:
             print(f"warning: the kernels' warm-up {group} failed (exit {status}): logs/warmup/{group}.log; "
                   "the jobs compile their own", file=sys.stderr, flush=True)
