@@ -10,7 +10,8 @@ first jobs, the test suite's workers) each compile the same kernels.
 :func:`warm_up_all` warms the groups up side by side in processes of their
 own, so that each kernel is compiled once and every later process loads it.
 The workflow calls :func:`warm_up_all` before its first job (``onstart`` in
-``workflow/rules/common.smk``).
+``workflow/rules/common.smk``), the test suite before its workers start
+(``tests/conftest.py``).
 
 The calls are short versions of the runs the study makes, with the argument
 types those runs give the kernels (a kernel's machine code is per type
@@ -42,8 +43,6 @@ __all__ = ["KERNEL_GROUPS", "warm_up", "warm_up_all"]
 #: which a sweep (``config/sweep.yaml``) adds.
 KERNEL_GROUPS = ("streaming", "sweep", "nonlinear", "states")
 
-_MODULES = ("_kernels_cycles", "_kernels_road", "_kernels_lti", "_kernels_simulation", "_kernels_spectral",
-            "_kernels_nonlinear")
 
 
 def _records():
@@ -120,13 +119,15 @@ _CALLS = {"streaming": _streaming_calls, "sweep": _sweep_calls, "nonlinear": _no
 
 
 def _dispatchers():
-    """Every compiled kernel of ehsa's kernel modules, by ``module.name``."""
+    """Every compiled kernel of ehsa's kernel modules (``ehsa._kernels_*``), by ``module.name``."""
     import importlib
+    import pkgutil
 
     import numba.core.registry
 
     out = {}
-    for name in _MODULES:
+    here = [os.path.dirname(__file__)]
+    for name in sorted(m.name for m in pkgutil.iter_modules(here) if m.name.startswith("_kernels_")):
         module = importlib.import_module(f"ehsa.{name}")
         for attr, value in vars(module).items():
             if isinstance(value, numba.core.registry.CPUDispatcher) and value.__module__ == module.__name__:
