@@ -18,8 +18,10 @@ types those runs give the kernels (a kernel's machine code is per type
 signature: an array's dtype, dimension, layout and whether it is
 read-only); a kernel that a later run reaches with another signature is
 compiled by that run, as without a warm-up. Nothing here changes a result:
-the kernels' callees are inlined, so a kernel's machine code does not
-depend on which process compiled it first (the note on inlining in ``ehsa/_kernels_nonlinear.py``).
+a kernel's machine code does not depend on which process compiled it first
+(the note on inlining in ``ehsa/_kernels_nonlinear.py``), and the case
+study's tables are the same bits with the warm-up as without it (their
+checksums, ``.ci/case_study.sha256``).
 
 From a shell: ``python -m ehsa.warmup`` warms every group up, two at a time
 (``--processes N``); ``python -m ehsa.warmup GROUP`` one group in this
