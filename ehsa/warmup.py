@@ -137,6 +137,12 @@ def _dispatchers():
     return out
 
 
+def _checked_group(group: str) -> str:
+    if group not in _CALLS:
+        raise ValueError(f"group must be one of {KERNEL_GROUPS}, got {group!r}")
+    return group
+
+
 def warm_up(group: str) -> pd.DataFrame:
     """Compile the kernels of ``group`` (or load them from numba's cache) by short runs of the simulators.
 
@@ -173,8 +179,7 @@ def warm_up(group: str) -> pd.DataFrame:
     >>> list(table.columns)  # doctest: +SKIP
     ['kernel', 'signatures', 'compiled', 'loaded']
     """
-    if group not in _CALLS:
-        raise ValueError(f"group must be one of {KERNEL_GROUPS}, got {group!r}")
+    _checked_group(group)
     t0 = time.perf_counter()
     _CALLS[group]()
     seconds = time.perf_counter() - t0
@@ -226,40 +231,26 @@ def warm_up_all(processes: int = 2, groups=KERNEL_GROUPS, *, log_dir=None) -> di
         (before any process starts).
     """
     import subprocess
+    from concurrent.futures import ThreadPoolExecutor
 
     processes = int(processes)
     if processes < 1:
         raise ValueError(f"processes must be at least 1, got {processes}")
-    groups = list(groups)
-    for group in groups:
-        if group not in _CALLS:
-            raise ValueError(f"group must be one of {KERNEL_GROUPS}, got {group!r}")
+    groups = [_checked_group(group) for group in groups]
     env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
                MKL_NUM_THREADS="1")
     if log_dir is not None:
         os.makedirs(log_dir, exist_ok=True)
-    pending, running, status = list(groups), [], {}
-    while pending or running:
-        while pending and len(running) < processes:
-            group = pending.pop(0)
-            out = (open(os.path.join(log_dir, f"{group}.log"), "w") if log_dir is not None
-                   else subprocess.DEVNULL)
-            proc = subprocess.Popen([sys.executable, "-m", "ehsa.warmup", group], stdout=out,
-                                    stderr=subprocess.STDOUT, env=env)
-            running.append((group, proc, out))
-        group, proc, out = running[0]
-        for item in running:  # the first to finish
-            if item[1].poll() is not None:
-                group, proc, out = item
-                break
-        else:
-            time.sleep(0.05)
-            continue
-        running.remove((group, proc, out))
-        status[group] = proc.wait()
-        if out is not subprocess.DEVNULL:
-            out.close()
-    return {group: status[group] for group in groups}
+
+    def run(group: str) -> int:
+        command = [sys.executable, "-m", "ehsa.warmup", group]
+        if log_dir is None:
+            return subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, env=env).returncode
+        with open(os.path.join(log_dir, f"{group}.log"), "w") as out:
+            return subprocess.run(command, stdout=out, stderr=subprocess.STDOUT, env=env).returncode
+
+    with ThreadPoolExecutor(max_workers=processes) as pool:  # started in the order given, N at a time
+        return dict(zip(groups, pool.map(run, groups)))
 
 
 def main(argv: list[str] | None = None) -> int:
