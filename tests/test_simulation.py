@@ -616,6 +616,21 @@ def test_every_public_module_is_in_the_api_reference():
     assert listed == list(ehsa._MODULES)  # the overview in layer order
 
 
+def test_the_developer_chapter_maps_every_public_module_in_layer_order():
+    import re
+    from pathlib import Path
+
+    import ehsa
+
+    text = (Path(__file__).resolve().parents[1] / "book" / "developer.md").read_text(encoding="utf-8")
+    section = text.split("\n## Package structure\n", 1)[1].split("\n## ", 1)[0]
+    mapped = re.findall(r"\{py:mod\}`ehsa\.(\w+)`", section)
+    assert mapped == list(ehsa._MODULES)
+    # every private kernel module is named beside the module it serves
+    kernels = sorted(p.stem for p in (Path(ehsa.__file__).parent).glob("_kernels_*.py"))
+    assert sorted(re.findall(r"`(_kernels_\w+)\.py`", section)) == kernels
+
+
 def test_no_public_name_is_also_a_module():
     import ehsa
 
