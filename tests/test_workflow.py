@@ -1,14 +1,24 @@
 """The workflow's configuration contract: schema, validation messages, dry runs, lint.
 
-These run Snakemake only in dry-run/lint mode (seconds); the end-to-end run
-on .test/config.yaml is in .ci/run.
+These run Snakemake only in dry-run/lint mode (seconds), or a few single
+rules; the end-to-end run on .test/config.yaml is in .ci/run.
+
+A bad configuration is checked where Snakemake checks it: the schema's
+messages through ``snakemake.utils.validate`` (the call at the top of
+``workflow/rules/common.smk``), the checks of the parse through Snakemake's
+API in this process (:func:`parse_error`). Each kind of check also has one
+test that runs the command a user types and reads what it prints: starting
+Python, Snakemake and the library once per bad key would cost ~4 s each.
 """
 
 from __future__ import annotations
 
+import functools
+import os
 import shutil
 import subprocess
 import sys
+import traceback
 from pathlib import Path
 
 import pytest
@@ -32,6 +42,36 @@ def snakemake(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
         text=True,
         timeout=300,
     )
+
+
+@functools.lru_cache(maxsize=None)
+def planned(*args: str) -> subprocess.CompletedProcess:
+    """:func:`snakemake` in ``ROOT``, once per argument list: the dry runs several tests read (they change no file)."""
+    assert "--dry-run" in args
+    return snakemake(*args)
+
+
+def parse_error(*configfiles: Path, cwd: Path = ROOT) -> str:
+    """What stops Snakemake reading the workflow in ``cwd`` with ``--configfile configfiles``; "" when nothing does.
+
+    The workflow is parsed and its DAG built in this process through Snakemake's API, as ``snakemake --dry-run``
+    does before it plans a job (so an error here is one before any job); the text is the whole exception chain.
+    """
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import ConfigSettings, DAGSettings, OutputSettings, ResourceSettings
+
+    here = os.getcwd()
+    try:
+        with SnakemakeApi(OutputSettings()) as api:
+            workflow = api.workflow(resource_settings=ResourceSettings(cores=1),
+                                    config_settings=ConfigSettings(configfiles=[Path(p) for p in configfiles]),
+                                    snakefile=cwd / "Snakefile", workdir=cwd)
+            workflow.dag(DAGSettings())
+    except Exception as error:  # whatever Snakemake raises: the message is what the tests read
+        return "".join(traceback.format_exception(error))
+    finally:
+        os.chdir(here)
+    return ""
 
 
 def load(path: Path) -> dict:
@@ -127,22 +167,31 @@ def _merge(base: dict, change: dict) -> dict:
 
 
 @pytest.mark.parametrize("change, named", BAD_CONFIGS, ids=[n for _, n in BAD_CONFIGS])
-def test_bad_config_stops_before_any_job_naming_the_key(tmp_path, change, named):
-    config = _merge(load(CONFIG), change)
-    path = tmp_path / "config.yaml"
-    path.write_text(yaml.safe_dump(config), encoding="utf-8")
+def test_bad_config_is_refused_naming_the_key(change, named):
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    with pytest.raises(WorkflowError, match="Error validating config file") as refused:
+        validate(_merge(load(CONFIG), change), schema=str(SCHEMA))
+    assert named in "".join(traceback.format_exception(refused.value))
+
+
+def test_the_schema_is_what_the_workflow_validates_its_config_with():
+    common = (ROOT / "workflow" / "rules" / "common.smk").read_text(encoding="utf-8")
+    first = next(line for line in common.splitlines() if line.startswith("validate("))
+    assert first == 'validate(config, schema="../schemas/config.schema.yaml")'
+    assert (ROOT / "workflow" / "rules" / "../schemas/config.schema.yaml").resolve() == SCHEMA.resolve()
+
+
+def test_a_bad_config_stops_the_command_before_any_job_naming_the_key(tmp_path):
     # --configfile extends config/config.yaml, so run a copy of the workflow
     # whose default config is the bad one.
-    work = tmp_path / "wf"
-    shutil.copytree(ROOT / "workflow", work / "workflow")
-    shutil.copy(ROOT / "Snakefile", work / "Snakefile")
-    (work / "config").mkdir()
-    shutil.copy(path, work / "config" / "config.yaml")
+    work = _copy_workflow(tmp_path, _merge(load(CONFIG), {"target_dampng": 1500.0}))
     result = snakemake("--dry-run", "--quiet", cwd=work)
     assert result.returncode != 0
     message = result.stdout + result.stderr
     assert "Error validating config file" in message
-    assert named in message
+    assert "target_dampng" in message
     assert "Job stats" not in message
 
 
@@ -232,7 +281,7 @@ def test_sweep_config_is_the_issue_sweep():
 def test_sweep_dry_run_batches_one_job_per_cycle_and_convention():
     from ehsa.cycles import list_cycles
 
-    result = snakemake("--dry-run", "--forceall", "--configfile", str(SWEEP_CONFIG))
+    result = planned("--dry-run", "--forceall", "--configfile", str(SWEEP_CONFIG))
     assert result.returncode == 0, result.stdout + result.stderr
     jobs = planned_jobs(result.stdout)
     sweep = load(SWEEP_CONFIG)["sweep"]
@@ -243,7 +292,7 @@ def test_sweep_dry_run_batches_one_job_per_cycle_and_convention():
 
 
 def test_case_study_plans_no_sweep_and_batches_its_simulations():
-    result = snakemake("--dry-run", "--forceall")
+    result = planned("--dry-run", "--forceall")
     assert result.returncode == 0, result.stdout + result.stderr
     jobs = planned_jobs(result.stdout)
     assert not {"sweep_batch", "sweep_spectral", "sweep_aggregate", "book_toc"} & set(jobs)
@@ -259,9 +308,7 @@ def test_sweep_of_an_unknown_cycle_stops_naming_it(tmp_path):
     path = tmp_path / "sweep.yaml"
     sweep = {"cycles": ["us06", "ftp75x"], "road_classes": ["C"], "seeds": [0], "wheel_inputs": ["paper"]}
     path.write_text(yaml.safe_dump({"sweep": sweep}), encoding="utf-8")
-    result = snakemake("--dry-run", "--configfile", str(path))
-    assert result.returncode != 0
-    assert "ftp75x" in result.stdout + result.stderr
+    assert "ftp75x" in parse_error(path)
 
 
 # -- the SLURM profile (run end to end on a one-node cluster by .ci/cluster) ---------------
@@ -306,6 +353,14 @@ CROSS_FIELD = [
 def test_cross_field_errors_stop_the_dry_run_naming_the_key(tmp_path, change, named):
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(change), encoding="utf-8")
+    message = parse_error(path)
+    assert named in message, message[-2000:]
+
+
+def test_a_cross_field_error_stops_the_command_before_any_job_naming_the_key(tmp_path):
+    change, named = CROSS_FIELD[4]  # road.n_min
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(change), encoding="utf-8")
     result = snakemake("--dry-run", "--quiet", "--configfile", str(path))
     message = result.stdout + result.stderr
     assert result.returncode != 0
@@ -316,9 +371,7 @@ def test_cross_field_errors_stop_the_dry_run_naming_the_key(tmp_path, change, na
 def test_a_technology_not_in_designs_is_named(tmp_path):
     work = _copy_workflow(tmp_path, {**load(CONFIG), "technologies": ["cable_drive"],
                                      "designs": {"ball_screw": load(CONFIG)["designs"]["ball_screw"]}})
-    result = snakemake("--dry-run", "--quiet", cwd=work)
-    assert result.returncode != 0
-    assert "technologies: ['cable_drive'] have no entry in designs" in result.stdout + result.stderr
+    assert "technologies: ['cable_drive'] have no entry in designs" in parse_error(cwd=work)
 
 
 def test_a_user_config_runs_the_technologies_it_lists(tmp_path):
@@ -337,7 +390,7 @@ def test_memory_of_the_simulating_jobs_comes_from_the_config(tmp_path):
     path.write_text(yaml.safe_dump({"simulation": {"sample_rate": 2000.0}}), encoding="utf-8")
     mem = {}
     for name, extra in (("default", []), ("fine", ["--configfile", str(path)])):
-        result = snakemake("--dry-run", "--forceall", *extra)
+        result = (planned if name == "default" else snakemake)("--dry-run", "--forceall", *extra)
         assert result.returncode == 0, result.stdout + result.stderr
         blocks = result.stdout.split("rule simulate:")[1:]
         mem[name] = max(int(b.split("mem_mb=")[1].split(",")[0]) for b in blocks)
@@ -350,7 +403,7 @@ def test_memory_of_the_simulating_jobs_comes_from_the_config(tmp_path):
 
 
 def test_trade_off_and_parameter_tables_are_one_job_per_technology():
-    result = snakemake("--dry-run", "--forceall", "--printshellcmds")
+    result = planned("--dry-run", "--forceall")
     assert result.returncode == 0, result.stdout + result.stderr
     jobs = planned_jobs(result.stdout)
     technologies = load(CONFIG)["designs"]
@@ -364,7 +417,7 @@ def test_trade_off_and_parameter_tables_are_one_job_per_technology():
 
 def test_the_loads_chapter_runs_one_job_per_listed_technology(tmp_path):
     # the case study: the paper's three; loads.technologies: any of the study's, in the study's order
-    jobs = planned_jobs(snakemake("--dry-run", "--forceall").stdout)
+    jobs = planned_jobs(planned("--dry-run", "--forceall").stdout)
     paper = [t for t in load(CONFIG)["designs"] if t in ("ball_screw", "rack_pinion", "cable_drive")]
     assert jobs["loads_survival"] == jobs["loads_variants"] == len(paper) == 3
     path = tmp_path / "loads.yaml"
@@ -417,7 +470,7 @@ def test_changing_one_design_reruns_only_its_parameter_table(tmp_path):
 
 def test_every_kept_output_is_a_target_so_a_deleted_one_is_rebuilt():
     """Every output of every job but the temporary example roads is an input of `all` (was: intermediates)."""
-    result = snakemake("--dry-run", "--forceall")
+    result = planned("--dry-run", "--forceall")
     assert result.returncode == 0, result.stdout + result.stderr
     blocks = result.stdout.split("\nrule ")[1:]
     targets = next(b for b in blocks if b.startswith("all:")).split("input:")[1].split("\n")[0]
@@ -519,7 +572,7 @@ def _sweep_batch_inputs(stdout: str) -> str:
 
 
 def test_the_default_sweep_is_the_paper_three_and_the_families_one_is_opt_in():
-    default = snakemake("--dry-run", "--forceall", "--configfile", str(SWEEP_CONFIG))
+    default = planned("--dry-run", "--forceall", "--configfile", str(SWEEP_CONFIG))
     assert default.returncode == 0, default.stdout + default.stderr
     assert "linear_electromagnetic" not in _sweep_batch_inputs(default.stdout)
     both = snakemake("--dry-run", "--forceall", "--configfile", str(SWEEP_CONFIG), str(SWEEP_FAMILIES_CONFIG))
@@ -531,7 +584,7 @@ def test_the_default_sweep_is_the_paper_three_and_the_families_one_is_opt_in():
 
 
 def test_the_case_study_tables_compare_the_paper_three_and_the_families_rules_all_five():
-    result = snakemake("--dry-run", "--forceall")
+    result = planned("--dry-run", "--forceall")
     assert result.returncode == 0, result.stdout + result.stderr
     jobs = planned_jobs(result.stdout)
     conventions = len(load(CONFIG)["road"]["wheel_inputs"])
@@ -561,6 +614,4 @@ def test_a_study_of_the_paper_three_leaves_the_families_chapter_out(tmp_path):
 def test_a_study_without_the_paper_three_is_refused(tmp_path):
     path = tmp_path / "others.yaml"
     path.write_text(yaml.safe_dump({"technologies": ["hydraulic"]}), encoding="utf-8")
-    result = snakemake("--dry-run", "--configfile", str(path))
-    assert result.returncode != 0
-    assert "has none of the paper's three" in result.stdout + result.stderr
+    assert "has none of the paper's three" in parse_error(path)

@@ -3,7 +3,8 @@
 Each bad configuration must stop ``snakemake --dry-run`` before any job,
 naming the key, and an unreachable target must give the reachable damping
 range (checked here against the closed form c = (2π k/l)² k_i k_e / (η (R_i + R_e))
-of the ball screw, paper Eq. 17 at ω = 0).
+of the ball screw, paper Eq. 17 at ω = 0). The workflow is parsed in this
+process (``test_workflow.parse_error``); one case runs the command itself.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import shutil
 import pytest
 import yaml
 
-from test_workflow import CONFIG, ROOT, TEST_CONFIG, _merge, load, snakemake
+from test_workflow import CONFIG, ROOT, TEST_CONFIG, _merge, load, parse_error, snakemake
 
 KK, RI = 0.137 * 0.137, 6.6
 
@@ -65,15 +66,27 @@ def _replace_factors(base: dict, change: dict) -> dict:
     return out
 
 
-@pytest.mark.parametrize("change, texts", BAD, ids=[t[0] for _, t in BAD])
-def test_bad_doe_or_sizing_config_stops_before_any_job(tmp_path, change, texts):
-    config = _replace_factors(load(CONFIG), change)
+def _workflow_with(tmp_path, change):
+    """A copy of the workflow whose config/config.yaml is the case study's with ``change``."""
     work = tmp_path / "wf"
     shutil.copytree(ROOT / "workflow", work / "workflow")
     shutil.copy(ROOT / "Snakefile", work / "Snakefile")
     (work / "config").mkdir()
+    config = _replace_factors(load(CONFIG), change)
     (work / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False), encoding="utf-8")
-    result = snakemake("--dry-run", "--quiet", cwd=work)
+    return work
+
+
+@pytest.mark.parametrize("change, texts", BAD, ids=[t[0] for _, t in BAD])
+def test_bad_doe_or_sizing_config_stops_before_any_job(tmp_path, change, texts):
+    message = parse_error(cwd=_workflow_with(tmp_path, change))
+    for text in texts:
+        assert text in message, (text, message[-2000:])
+
+
+def test_an_unreachable_target_stops_the_command_naming_the_range(tmp_path):
+    change, texts = BAD[5]  # the design space of doe.factors.ball_screw cannot reach target_damping
+    result = snakemake("--dry-run", "--quiet", cwd=_workflow_with(tmp_path, change))
     message = result.stdout + result.stderr
     assert result.returncode != 0, message
     for text in texts:
