@@ -4,8 +4,9 @@ Run after the workflow has built the book (`snakemake --cores 2`, or with
 `--configfile .test/config.yaml`); every test skips, with that reason, when
 there is no built book. Screenshots of every page taken with headless
 Chromium at 1280 px land in book/_build/screenshots/ for a person to look at;
-the same browser measures every table against the content column and the
-weight of glued numbers.
+the same load of the page measures every table and display equation against
+the content column and the weight of glued numbers (one browser for all the
+pages: tests/browser.py).
 """
 
 from __future__ import annotations
@@ -14,8 +15,6 @@ import functools
 import json
 import re
 import shutil
-import subprocess
-import tempfile
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -174,39 +173,42 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 SHOTS = BOOK / "_build" / "screenshots"
 
 
+@pytest.fixture(scope="module")
+def rendered():
+    """``render(name)``: the page at a 1280 x 2400 px window, as ``{"png": bytes, "probe": dict}``, once per page.
+
+    One browser for the module (``tests/browser.py``), one load per page: the screenshot and the measurements
+    of :data:`_PROBE`, taken after MathJax has typeset the page.
+    """
+    from browser import Browser
+
+    browser = Browser(CHROMIUM)
+    cache = {}
+
+    def render(name: str) -> dict:
+        if name not in cache:
+            page = browser.open((HTML / f"{name}.html").as_uri(), 1280, 2400)
+            try:
+                cache[name] = {"probe": page.evaluate(_PROBE), "png": page.screenshot()}
+            finally:
+                page.close()
+        return cache[name]
+
+    yield render
+    browser.close()
+
+
 @pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium (Debian package chromium) is not installed")
 @pytest.mark.parametrize("name", toc_files())
-def test_screenshot_of_page(name):
+def test_screenshot_of_page(name, rendered):
     """A screenshot renders and is not blank; the PNGs are kept for a person to look at."""
     from matplotlib.image import imread
 
-    page = HTML / f"{name}.html"
-    if not page.is_file():
+    if not (HTML / f"{name}.html").is_file():
         pytest.skip(f"{name} is not in this build")
     SHOTS.mkdir(parents=True, exist_ok=True)
     out = SHOTS / (name.replace("/", "_") + ".png")
-    with tempfile.TemporaryDirectory() as profile:
-        subprocess.run(
-            [
-                CHROMIUM,
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                f"--user-data-dir={profile}",
-                "--hide-scrollbars",
-                "--window-size=1280,2400",
-                f"--screenshot={out}",
-                page.as_uri(),
-            ],
-            check=True,
-            capture_output=True,
-            timeout=120,
-        )
+    out.write_bytes(rendered(name)["png"])
     image = imread(out)
     assert image.shape[0] == 2400 and image.shape[1] == 1280
     assert image[..., :3].std() > 0.05, "the screenshot is (nearly) blank"
@@ -320,80 +322,70 @@ def test_chapter_shows_its_figures(name):
 
 # -- measured in the browser ------------------------------------------------------------------------
 
-_PROBE = """<script>
-window.addEventListener('load', function () {
-  var ready = (window.MathJax && MathJax.startup && MathJax.startup.promise) || Promise.resolve();
-  ready.then(function () { setTimeout(function () {
-    var out = {tables: [], pasted: [], equations: []};
-    document.querySelectorAll('article table').forEach(function (t) {
-      var box = t.closest('.pst-scrollable-table-container') || t.parentElement;
-      var label = t.id || (t.closest('[id]') || {}).id || '';
-      out.tables.push({id: label, table: t.scrollWidth, column: box.clientWidth});
-    });
-    document.querySelectorAll('article div.math').forEach(function (box) {
-      var math = box.querySelector('mjx-math');
-      if (!math) { return; }
-      var number = box.querySelector('.eqno');
-      var room = box.clientWidth - (number ? number.offsetWidth : 0);
-      out.equations.push({id: box.id || '', width: Math.ceil(math.getBoundingClientRect().width), room: room});
-    });
-    document.querySelectorAll('span.pasted-text').forEach(function (s) {
-      if (!s.closest('strong, b, h1, h2, h3, h4, th, figcaption, caption')) {
-        out.pasted.push({text: s.textContent.slice(0, 40), weight: getComputedStyle(s).fontWeight});
-      }
-    });
-    document.body.setAttribute('data-probe', JSON.stringify(out));
-  }, 300); });
-});
-</script>"""
-
-
-@functools.lru_cache(maxsize=None)
-def probe(name: str) -> dict:
-    """Tables' widths against their column and glued numbers' weights, measured at a 1280 px window."""
-    page = HTML / f"{name}.html"
-    copy = page.with_name(f"_probe_{page.name}")  # beside the page, so its relative assets load
-    copy.write_text(page.read_text(encoding="utf-8").replace("</body>", _PROBE + "</body>"), encoding="utf-8")
-    try:
-        with tempfile.TemporaryDirectory() as profile:
-            dom = subprocess.run(
-                [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 f"--user-data-dir={profile}", "--window-size=1280,1400", "--virtual-time-budget=10000",
-                 "--dump-dom", copy.as_uri()],
-                check=True, capture_output=True, text=True, timeout=180,
-            ).stdout
-    finally:
-        copy.unlink()
-    match = re.search(r'data-probe="([^"]*)"', dom)
-    assert match, f"{name}: the page did not finish loading in the browser"
-    return json.loads(match.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+#: Tables' widths against their column, display equations' widths against their room, and glued numbers'
+#: weights, measured once MathJax has typeset the page (and 300 ms later, for the layout to settle).
+_PROBE = """(async function () {
+  if (window.MathJax && MathJax.startup && MathJax.startup.promise) { await MathJax.startup.promise; }
+  await new Promise(function (done) { setTimeout(done, 300); });
+  var out = {tables: [], pasted: [], equations: []};
+  document.querySelectorAll('article table').forEach(function (t) {
+    var box = t.closest('.pst-scrollable-table-container') || t.parentElement;
+    var label = t.id || (t.closest('[id]') || {}).id || '';
+    out.tables.push({id: label, table: t.scrollWidth, column: box.clientWidth});
+  });
+  document.querySelectorAll('article div.math').forEach(function (box) {
+    var math = box.querySelector('mjx-math');
+    if (!math) { return; }
+    var number = box.querySelector('.eqno');
+    var room = box.clientWidth - (number ? number.offsetWidth : 0);
+    out.equations.push({id: box.id || '', width: Math.ceil(math.getBoundingClientRect().width), room: room});
+  });
+  document.querySelectorAll('span.pasted-text').forEach(function (s) {
+    if (!s.closest('strong, b, h1, h2, h3, h4, th, figcaption, caption')) {
+      out.pasted.push({text: s.textContent.slice(0, 40), weight: getComputedStyle(s).fontWeight});
+    }
+  });
+  return out;
+})()"""
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium (Debian package chromium) is not installed")
 @pytest.mark.parametrize("name", toc_files())
-def test_tables_fit_the_content_column(name):
+def test_the_browser_measures_every_table_and_display_equation(name, rendered):
+    """The measurements below see what the page's HTML holds (a changed theme could leave them nothing to check)."""
+    if not (HTML / f"{name}.html").is_file():
+        pytest.skip(f"{name} is not in this build")
+    html = (HTML / f"{name}.html").read_text(encoding="utf-8")
+    article = html[html.index("<article"):html.index("</article>")]
+    probe = rendered(name)["probe"]
+    assert len(probe["tables"]) == article.count("<table")
+    assert len(probe["equations"]) == len(re.findall(r'<div class="math[ "]', article))
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium (Debian package chromium) is not installed")
+@pytest.mark.parametrize("name", toc_files())
+def test_tables_fit_the_content_column(name, rendered):
     """No table is wider than its column at 1280 px (a wide table is clipped behind a scroll bar)."""
     if not (HTML / f"{name}.html").is_file():
         pytest.skip(f"{name} is not in this build")
-    wide = [t for t in probe(name)["tables"] if t["table"] > t["column"] + 1]
+    wide = [t for t in rendered(name)["probe"]["tables"] if t["table"] > t["column"] + 1]
     assert not wide, f"{name}: tables wider than the content column: {wide}"
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium (Debian package chromium) is not installed")
 @pytest.mark.parametrize("name", toc_files())
-def test_display_equations_fit_the_content_column(name):
+def test_display_equations_fit_the_content_column(name, rendered):
     """A display equation wider than the column is cut off at its right edge: break it into lines."""
     if not (HTML / f"{name}.html").is_file():
         pytest.skip(f"{name} is not in this build")
-    wide = [e for e in probe(name)["equations"] if e["width"] > e["room"] + 1]
+    wide = [e for e in rendered(name)["probe"]["equations"] if e["width"] > e["room"] + 1]
     assert not wide, f"{name}: equations wider than the content column: {wide}"
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium (Debian package chromium) is not installed")
 @pytest.mark.parametrize("name", [f for f in toc_files() if f.startswith("generated/")])
-def test_glued_numbers_are_in_normal_weight(name):
+def test_glued_numbers_are_in_normal_weight(name, rendered):
     if not (HTML / f"{name}.html").is_file():
         pytest.skip(f"{name} is not in this build")
-    bold = [p for p in probe(name)["pasted"] if int(p["weight"]) > 400]
+    bold = [p for p in rendered(name)["probe"]["pasted"] if int(p["weight"]) > 400]
     assert not bold, f"{name}: glued text in bold: {bold[:5]}"
