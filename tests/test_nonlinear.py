@@ -559,18 +559,20 @@ def test_the_nonlinear_kernels_inline_their_callees(kernel):
 
 
 def test_nonlinear_bits_do_not_depend_on_what_a_process_compiled_before(tmp_path):
-    # a hybrid controlled load (the case study's variants table differed by one ulp between two checkouts): two
-    # processes, each compiling every kernel into its own empty numba cache, one after compiling the kernels'
-    # callees on their own
+    # a hybrid controlled load (the case study's variants table differed by one ulp between two checkouts): the
+    # kernels of this checkout's numba cache, against a process that compiles every kernel into an empty cache of
+    # its own after compiling the kernels' callees on their own. The first loads what the runs of this checkout
+    # load (made by the suite's warm-up, ehsa.warmup, in processes that compile nothing else first; on an empty
+    # cache it compiles them so itself): one compile of the kernels, not two, for the same comparison.
     import os
     import subprocess
     import sys
 
-    # side by side: each process spends most of its time compiling, on one core
+    # side by side: the second spends most of its time compiling, on one core
     procs = [subprocess.Popen([sys.executable, "-c", _HISTORY_RUN, order], stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True,
-                              env=dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / f"cache{k}")))
-             for k, order in enumerate(("plain", "callees-first"))]
+                              stderr=subprocess.PIPE, text=True, env=env)
+             for order, env in (("plain", dict(os.environ)),
+                                ("callees-first", dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))))]
     digests = []
     for p in procs:
         out, err = p.communicate(timeout=600)
