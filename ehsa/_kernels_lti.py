@@ -102,6 +102,26 @@ def store_row(S, r, st, u, k, n, m):  # pragma: no cover - compiled
         j += one
 
 
+@numba.njit(cache=True, boundscheck=False, nogil=True, inline="always")
+def copy_row(dst, src):  # pragma: no cover - compiled
+    """``dst[:] = src`` for two 1-D arrays of one length, element by element.
+
+    A slice assignment from an array makes numba compile its shape-mismatch
+    error, whose message (str, join and repr of the shapes) costs seconds of
+    a kernel's first compile; the loop is the same copy.
+    """
+    for j in range(src.shape[0]):
+        dst[j] = src[j]
+
+
+@numba.njit(cache=True, boundscheck=False, nogil=True, inline="always")
+def add_rows(dst, r0, src, nr):  # pragma: no cover - compiled
+    """``dst[r0 : r0 + nr] += src[:nr]`` for two 2-D arrays of one width, element by element (as :func:`copy_row`)."""
+    for r in range(nr):
+        for j in range(src.shape[1]):
+            dst[r0 + r, j] += src[r, j]
+
+
 @numba.njit(cache=True, boundscheck=False, fastmath=_FM, nogil=True)
 def modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, store):
     """Advance the modal state ``st`` over samples k0..k1-1 (optionally storing [ξ_k, u_k] rows)."""
@@ -198,8 +218,8 @@ def chunks(HsT, lam_r, sig, om, PhiT, modal, MyT, MxT, outputs, want_x, u, start
                 if want_x:
                     np.dot(S[:nb], MxT, x[k0:k1])
                 if k1 == N:
-                    last[:] = S[nb - 1]
-        ends[c] = st
+                    copy_row(last, S[nb - 1])
+        copy_row(ends[c], st)
 
 
 @numba.njit(cache=True, boundscheck=False, fastmath=_FM, parallel=True)
@@ -216,15 +236,19 @@ def free_corrections(lam_r, sig, om, MyT, MxT, want_x, starts, N, S, H, y, x, bs
     for c in numba.prange(1, nchunk):
         st = S[c].copy()
         Z = np.empty((bs, n))
+        Zy = np.empty((bs, MyT.shape[1]))
+        Zx = np.empty((bs, MxT.shape[1]))
         lo = starts[c]
         hi = min(lo + H, starts[c + 1] if c + 1 < nchunk else N)
         for k0 in range(lo, hi, bs):
             k1 = min(hi, k0 + bs)
             nb = k1 - k0
             free_block(Z, st, nb, lam_r, sig, om)
-            y[k0:k1] += np.dot(Z[:nb], MyT[:n])
+            np.dot(Z[:nb], MyT[:n], Zy[:nb])
+            add_rows(y, k0, Zy, nb)
             if want_x:
-                x[k0:k1] += np.dot(Z[:nb], MxT[:n])
+                np.dot(Z[:nb], MxT[:n], Zx[:nb])
+                add_rows(x, k0, Zx, nb)
 
 
 @numba.njit(cache=True, boundscheck=False, fastmath=_FM, parallel=True)
@@ -254,4 +278,4 @@ def chunk_ends(HsT, lam_r, sig, om, PhiT, modal, u, starts, st0, ends, ntask, bs
                 modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, False)
             else:
                 full_steps(F, PhiT, u, k0, k1, st, nxt, S, False)
-        ends[c] = st
+        copy_row(ends[c], st)

@@ -25,7 +25,7 @@ from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ._kernels_lti import _fma, free_block, full_steps, modal_power_into, modal_steps
+from ._kernels_lti import _fma, add_rows, copy_row, free_block, full_steps, modal_power_into, modal_steps
 
 
 @intrinsic
@@ -489,12 +489,13 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
         if k0 < zend:
             nz = min(k1, zend) - k0
             free_block(Z, zst, nz, lam_r, sig, om)
-            out[:nz] += np.dot(Z[:nz], MyT_xi)
+            np.dot(Z[:nz], MyT_xi, F[:nz])  # F is free again: the block's forcing is spent
+            add_rows(out, 0, F, nz)
         if k0 == 0:
-            first_x[:] = out[0]
+            copy_row(first_x, out[0])
         if k1 == N:
-            last[:] = S[nb - 1]
-            last_x[:] = out[nb - 1]
+            copy_row(last, S[nb - 1])
+            copy_row(last_x, out[nb - 1])
         if wrap:
             for rr in range(nb):
                 rk = (r + rr) % R
@@ -869,15 +870,15 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
                 full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
             np.dot(S[:nb], MyT, stage[nst : nst + nb])
         if k0 == 0:
-            rows_r[0] = stage_r[0]
+            copy_row(rows_r[0], stage_r[0])
             if amode != 2:
-                rows_a[0] = stage_a[0]
+                copy_row(rows_a[0], stage_a[0])
         if k1 == N:
-            last_r[:] = S_r[nb - 1]
-            rows_r[1] = stage_r[nst + nb - 1]
+            copy_row(last_r, S_r[nb - 1])
+            copy_row(rows_r[1], stage_r[nst + nb - 1])
             if amode != 2:
-                last_a[:] = S_a[nb - 1]
-                rows_a[1] = stage_a[nst + nb - 1]
+                copy_row(last_a, S_a[nb - 1])
+                copy_row(rows_a[1], stage_a[nst + nb - 1])
         nst += nb
         off = 0
         while nst - off > 0 and (nst - off >= LANES or k1 == N):
