@@ -25,7 +25,7 @@ import numba
 import numpy as np
 
 from ._kernels_simulation import LANES as _LANES
-from ._kernels_simulation import block_outputs as _block_outputs, weighted_block as _weighted_block
+from ._kernels_simulation import _reduce, block_outputs as _block_outputs, weighted_block as _weighted_block
 
 # Element kinds (ehsa.nonlinear builds the tables).
 RECT = 0  # rectifier + battery, generator with inductance: g in V0 Sgn(i), y = (i,)
@@ -906,12 +906,15 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
 
 # -- the summaries of a run in one compiled pass ----------------------------------------------------------------
 
-# The linear pass's block outputs and W_k filter, the same Python functions compiled inline into the summary
-# pass (see controlled_resistance: its bits must not depend on what was compiled before).
+# The linear pass's block outputs, W_k filter and reduction of the partial sums, the same Python functions
+# compiled inline into the summary pass (see controlled_resistance: its bits must not depend on what was
+# compiled before).
 block_outputs = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
                            inline="always")(getattr(_block_outputs, "py_func", _block_outputs))
 weighted_block = numba.njit(cache=True, boundscheck=False, fastmath={"contract"}, nogil=True,
                             inline="always")(getattr(_weighted_block, "py_func", _weighted_block))
+reduce_lanes = numba.njit(cache=True, boundscheck=False, nogil=True,
+                          inline="always")(getattr(_reduce, "py_func", _reduce))
 
 #: Quantities per corner the summary pass reads (rows ``q * nc + j`` of its output rows), in this order.
 SUMMARY_OUTPUTS = ("current", "strut_velocity", "strut_acceleration", "drive_velocity", "drive_acceleration",
@@ -941,8 +944,9 @@ def summary_pass(z, u, modes, weight, xp, xi, xv, up, ui, uv, lay, coef, tyre_co
     then the pitch velocity, then three rows per acceleration channel (as
     ``ehsa._kernels_simulation.accumulate``: the acceleration, its rate, its
     feedthrough), in the layout :data:`SUMMARY_LAYOUT` says. The output rows
-    of a block come from ``ehsa._kernels_simulation.block_outputs`` and the
-    W_k weighting from its ``weighted_block``: the linear pass's machinery.
+    of a block come from ``ehsa._kernels_simulation.block_outputs``, the
+    W_k weighting from its ``weighted_block`` and the partial sums' totals
+    from its ``_reduce``: the linear pass's machinery.
     ``coef`` (nc, len(SUMMARY_COEFFICIENTS)); ``tyre_col`` (nc,) the column
     of each corner's tyre element in ``modes`` (-1: no lift-off); ``s0``
     (nc,) the strut displacements at the start.
@@ -1100,12 +1104,7 @@ def summary_pass(z, u, modes, weight, xp, xi, xv, up, ui, uv, lay, coef, tyre_co
                     acc_ends[0] = p
                 if k0 + kk == N - 1:
                     acc_ends[1] = p
-    sums = np.zeros(2 * nt * nc)
-    for r in range(2 * nt * nc):
-        t = 0.0
-        for kk in range(B):
-            t += part[r, kk]
-        sums[r] = t
+    sums, peaks, channels, work = reduce_lanes(part, peak, chan, chanpk, road, accin)
     rides = np.zeros((3, nc))
     for j in range(nc):
         t = 0.0
@@ -1115,25 +1114,10 @@ def summary_pass(z, u, modes, weight, xp, xi, xv, up, ui, uv, lay, coef, tyre_co
             t2 += ride[nc + j, kk]
         rides[0, j] = t
         rides[1, j] = t2
-        rides[2, j] = np.max(peak[j])
-    channels = np.zeros((nacc, 4))
-    for ch in range(nacc):
-        for i in range(3):
-            t = 0.0
-            for kk in range(B):
-                t += chan[ch, i, kk]
-            channels[ch, i] = t
-        channels[ch, 3] = np.max(chanpk[ch])
+        rides[2, j] = peaks[j]
     audit = np.zeros(nc + 3)
-    for j in range(nc):
-        t = 0.0
-        for kk in range(B):
-            t += road[j, kk]
-        audit[j] = t
-    t = 0.0
-    for kk in range(B):
-        t += accin[kk]
-    audit[nc] = t
+    for j in range(nc + 1):
+        audit[j] = work[j]
     audit[nc + 1] = acc_ends[0]
     audit[nc + 2] = acc_ends[1]
     return sums, ends, rides, channels, audit
