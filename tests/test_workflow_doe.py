@@ -11,12 +11,10 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 
 import pytest
-import yaml
 
-from test_workflow import CONFIG, ROOT, TEST_CONFIG, _merge, load, parse_error, snakemake
+from test_workflow import CONFIG, TEST_CONFIG, _copy_workflow, _merge, load, parse_error, snakemake
 
 KK, RI = 0.137 * 0.137, 6.6
 
@@ -68,13 +66,7 @@ def _replace_factors(base: dict, change: dict) -> dict:
 
 def _workflow_with(tmp_path, change):
     """A copy of the workflow whose config/config.yaml is the case study's with ``change``."""
-    work = tmp_path / "wf"
-    shutil.copytree(ROOT / "workflow", work / "workflow")
-    shutil.copy(ROOT / "Snakefile", work / "Snakefile")
-    (work / "config").mkdir()
-    config = _replace_factors(load(CONFIG), change)
-    (work / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False), encoding="utf-8")
-    return work
+    return _copy_workflow(tmp_path, _replace_factors(load(CONFIG), change))
 
 
 @pytest.mark.parametrize("change, texts", BAD, ids=[t[0] for _, t in BAD])
