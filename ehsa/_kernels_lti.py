@@ -275,7 +275,9 @@ def chunk_ends(HsT, lam_r, sig, om, PhiT, modal, u, starts, st0, ends, ntask, bs
             nb = k1 - k0
             np.dot(u[k0:k1], HsT, F[:nb])
             if modal:
-                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, False)
+                # np.bool_, not the literal False: the steps' one signature for every caller (the note in
+                # ehsa/_kernels_simulation.py)
+                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, np.bool_(False))
             else:
-                full_steps(F, PhiT, u, k0, k1, st, nxt, S, False)
+                full_steps(F, PhiT, u, k0, k1, st, nxt, S, np.bool_(False))
         copy_row(ends[c], st)

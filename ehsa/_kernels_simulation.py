@@ -27,6 +27,12 @@ from numba.extending import intrinsic
 
 from ._kernels_lti import _fma, add_rows, copy_row, free_block, full_steps, modal_power_into, modal_steps
 
+# A compiled callee is compiled once per signature, and numba types a constant argument (``0``, ``True``) or a
+# counter that starts at ``0`` by its literal value on its way to a signature: a call with ``g0 = 0; while ...:
+# f(g0); g0 += L`` compiles ``f`` for ``Literal[int](0)`` and for ``int64``, the first never run, and every
+# callee of ``f`` that the argument reaches twice as well (the consumer's tree, ~15 s of a first run). Hence
+# ``np.int64(0)`` for such counters and variables for flags: one signature per callee.
+
 
 @intrinsic
 def _load_acquire(typingctx, arr, i):
@@ -476,9 +482,9 @@ def _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_
         nb = k1 - k0
         np.dot(u[k0:k1], HsT, F[:nb])
         if modal:
-            modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
+            modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, np.bool_(True))
         else:
-            full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
+            full_steps(F, PhiT, u, k0, k1, st, nxt, S, np.bool_(True))
         if piped:
             while _load_acquire(sync, 1) < k1 - R:
                 _yield_cpu()
@@ -522,7 +528,7 @@ def _consume(ring, R, lim, final, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt
 def _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt,
                    ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw, sync):  # pragma: no cover
     """Every group of ``LANES`` samples in order, each once the producer has published it (``sync[0]``)."""
-    g0 = 0
+    g0 = np.int64(0)  # not 0: one signature per callee (see the note after the imports)
     while g0 < N:
         L = min(LANES, N - g0)
         while _load_acquire(sync, 0) < g0 + L:
@@ -569,7 +575,7 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
     xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb, aw = _buffers(
         n, m, xp.shape[0] - 1, nsum, nc, lay[2], wc.shape[0])
     # the blocks of every chunk (their first samples), and the pieces: runs of whole blocks of >= PIECE rows
-    nblk = 0
+    nblk = np.int64(0)
     for c in range(nchunk):
         lo = starts[c]
         hi = starts[c + 1] if c + 1 < nchunk else N
@@ -599,8 +605,8 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
         for task in numba.prange(2):
             if task == 0:
                 _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse, bs,
-                         blk, 0, nblk, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x, last, sync,
-                         True)
+                         blk, np.int64(0), nblk, ring, R, st, zst, prev, nxt, F, S, Z, tmp, ichunk, first_x, last_x,
+                         last, sync, piped)
             else:
                 _consume_piped(ring, R, N, u, weight, xp, xi, xv, up, ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf,
                                wc, wr, xt, ut, y, part, peak, chan, chanpk, road, accin, wst, carry, carry_t, q, wb,
@@ -612,7 +618,7 @@ def streaming_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, 
                 if step < npiece:
                     _produce(HsT, lam_r, sig, om, PhiT, modal, MyT, u, starts, st0, true, H, pw_r, mu_r, mu_i, fuse,
                              bs, blk, step * per, min(nblk, (step + 1) * per), ring, R, st, zst, prev, nxt, F, S, Z,
-                             tmp, ichunk, first_x, last_x, last, sync, False)
+                             tmp, ichunk, first_x, last_x, last, sync, piped)
             elif step > 0:
                 _consume(ring, R, blk[min(nblk, step * per)], step == npiece, u, weight, xp, xi, xv, up,
                          ui, uv, s0, lay, dt, acoef, kt, wl, ws, wo, wf, wc, wr, xt, ut, y, part, peak, chan, chanpk,
@@ -853,8 +859,8 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
     nxt = np.empty(n)
     st_r = xi0_r.copy()
     st_a = xi0_a.copy()
-    nst = 0
-    g0 = 0
+    nst = np.int64(0)
+    g0 = np.int64(0)
     for k0 in range(0, N, bs):
         k1 = min(N, k0 + bs)
         nb = k1 - k0
@@ -865,9 +871,9 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
             stage = stage_r if which == 0 else stage_a
             np.dot(u[k0:k1], HsT, F[:nb])
             if modal:
-                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, True)
+                modal_steps(F, lam_r, sig, om, u, k0, k1, st, S, np.bool_(True))
             else:
-                full_steps(F, PhiT, u, k0, k1, st, nxt, S, True)
+                full_steps(F, PhiT, u, k0, k1, st, nxt, S, np.bool_(True))
             np.dot(S[:nb], MyT, stage[nst : nst + nb])
         if k0 == 0:
             copy_row(rows_r[0], stage_r[0])
@@ -880,7 +886,7 @@ def superposed_pass(HsT, lam_r, sig, om, PhiT, modal, MyT, u_r, u_a, xi0_r, xi0_
                 copy_row(last_a, S_a[nb - 1])
                 copy_row(rows_a[1], stage_a[nst + nb - 1])
         nst += nb
-        off = 0
+        off = np.int64(0)
         while nst - off > 0 and (nst - off >= LANES or k1 == N):
             L = min(LANES, nst - off)
             block_outputs(stage_r, off, L, u_r, g0, xp, xi, xv, up, ui, uv, xt, ut_r, y_r)

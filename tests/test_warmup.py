@@ -1,6 +1,7 @@
 """ehsa.warmup: each group compiles the kernels that the study's runs use, with the signatures they use."""
 
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -80,3 +81,44 @@ def test_a_failing_group_is_reported_not_raised(tmp_path, monkeypatch):
     assert status == {"states": 1, "nonlinear": 1}
     for group in ("states", "nonlinear"):
         assert "broken on purpose" in (tmp_path / "logs" / f"{group}.log").read_text()
+
+
+def _literal_arguments(module):
+    """``(caller, callee, argument)`` for each call in ``module``'s kernels that reaches a compiled callee with a
+    literal: an int or bool constant, or a variable the caller assigns one (a counter ``g0 = 0``)."""
+    import ast
+    import inspect
+
+    from numba.core.registry import CPUDispatcher
+
+    compiled = {name for name, obj in vars(module).items()
+                if isinstance(obj, CPUDispatcher) and obj.targetoptions.get("inline") != "always"}
+    found = []
+    for node in ast.parse(inspect.getsource(module)).body:
+        if not (isinstance(node, ast.FunctionDef) and isinstance(vars(module).get(node.name), CPUDispatcher)):
+            continue
+        literal = {t.id for a in ast.walk(node) if isinstance(a, ast.Assign)
+                   and isinstance(a.value, ast.Constant) and isinstance(a.value.value, (bool, int))
+                   for t in a.targets if isinstance(t, ast.Name)}
+        for call in ast.walk(node):
+            if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id in compiled):
+                continue
+            for arg in call.args:
+                if ((isinstance(arg, ast.Constant) and isinstance(arg.value, (bool, int)))
+                        or (isinstance(arg, ast.Name) and arg.id in literal)):
+                    found.append((node.name, call.func.id, ast.unparse(arg)))
+    return found
+
+
+_KERNEL_MODULES = sorted(p.stem for p in (Path(__file__).resolve().parents[1] / "ehsa").glob("_kernels_*.py"))
+
+
+@pytest.mark.parametrize("name", _KERNEL_MODULES)
+def test_no_kernel_reaches_a_compiled_callee_with_a_literal(name):
+    """numba compiles a callee once per signature, and a literal argument is a signature of its own
+    (``Literal[int](0)``, even for a counter that starts at 0 and is int64 after): a second compile of the
+    callee and of every callee the argument reaches (the note in ehsa/_kernels_simulation.py)."""
+    import importlib
+
+    found = _literal_arguments(importlib.import_module(f"ehsa.{name}"))
+    assert not found, f"compiled callees reached with a literal (caller, callee, argument): {found}"
