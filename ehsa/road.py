@@ -947,7 +947,8 @@ def _wheel_inputs(time, position, speed, *, road_class="C", seed=0, wheel_input=
 
 def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes, out=None):
     require_choice("amplitudes", amplitudes, AMPLITUDE_MODES)
-    pos = np.ascontiguousarray(pos, dtype=float)
+    pos = np.ascontiguousarray(pos, dtype=float).view()
+    pos.setflags(write=False)  # whatever the caller's flags: one signature of the kernels below
     limit = 0.5 / band.n_max
     if max_step(pos) > limit:
         step = np.diff(pos)

@@ -659,7 +659,10 @@ class _PassSpec:
                     x0: np.ndarray) -> dict:
         """The pass over a stored trajectory ``x`` (N, n) from ``x0`` with inputs ``u``; ``weight`` 1.0 where moving."""
         x = np.ascontiguousarray(x, dtype=float)
-        u = np.ascontiguousarray(u, dtype=float)
+        # read-only, as the streaming pass's inputs (ehsa.lti's plan): one signature of trajectory_pass and of its
+        # callees for both, which the warm-up's streaming group compiles first
+        u = np.ascontiguousarray(u, dtype=float).view()
+        u.setflags(write=False)
         args = self._args(x0)
         raw = trajectory_pass(x, u, weight, *args)
         ends = [trajectory_pass(x[k : k + 1], u[k : k + 1], weight[k : k + 1], *args) for k in (0, x.shape[0] - 1)]
@@ -1084,6 +1087,7 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels,
         ])
         audit = np.concatenate([scale**2 * rw[0] + scale * rw[1], [scale * ain[0] + ain[1]]])
         uc = scale * u_r[[0, N - 1]] + u_a[[0, N - 1]]
+        uc.setflags(write=False)  # as over_states' inputs: one signature of trajectory_pass
         xc = scale * rows_r + rows_a
         run_args = (*args[:6], s0[c], *args[7:])
         ends = [trajectory_pass(xc[k : k + 1], uc[k : k + 1], weight[i : i + 1], *run_args)
