@@ -30,8 +30,9 @@ from ._kernels_lti import _fma, add_rows, copy_row, free_block, full_steps, moda
 # A compiled callee is compiled once per signature, and numba types a constant argument (``0``, ``True``) or a
 # counter that starts at ``0`` by its literal value on its way to a signature: a call with ``g0 = 0; while ...:
 # f(g0); g0 += L`` compiles ``f`` for ``Literal[int](0)`` and for ``int64``, the first never run, and every
-# callee of ``f`` that the argument reaches twice as well (the consumer's tree, ~15 s of a first run). Hence
-# ``np.int64(0)`` for such counters and variables for flags: one signature per callee.
+# callee of ``f`` that the argument reaches twice as well (what it cost: benchmarks/README.md). Hence
+# ``np.int64(0)`` for such counters and variables or ``np.bool_`` for flags: one signature per callee
+# (tests/test_warmup.py checks the kernels' calls).
 
 
 @intrinsic

@@ -103,7 +103,7 @@ def _literal_arguments(module):
         for call in ast.walk(node):
             if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id in compiled):
                 continue
-            for arg in call.args:
+            for arg in (*call.args, *(k.value for k in call.keywords)):
                 if ((isinstance(arg, ast.Constant) and isinstance(arg.value, (bool, int)))
                         or (isinstance(arg, ast.Name) and arg.id in literal)):
                     found.append((node.name, call.func.id, ast.unparse(arg)))
