@@ -24,6 +24,7 @@ __all__ = [
     "float_array",
     "require_bool",
     "require_rate",
+    "readonly_view",
 ]
 
 
@@ -74,6 +75,18 @@ def require_choice(name: str, value: Any, choices: Iterable[str]) -> str:
             f"unknown {name} {value!r}; valid values are: {', '.join(map(str, choices))}"
         )
     return value
+
+
+def readonly_view(values: Any) -> np.ndarray:
+    """``values`` as a C-contiguous float64 array, read-only: a view where it already is one, else a copy.
+
+    What the compiled kernels are handed: numba compiles a kernel once per
+    signature, and an array's read-only flag is part of it, so inputs marked
+    read-only whatever the caller's flags give one signature for every caller.
+    """
+    a = np.ascontiguousarray(values, dtype=float).view()
+    a.setflags(write=False)
+    return a
 
 
 def float_array(name: str, values: Any) -> np.ndarray:

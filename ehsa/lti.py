@@ -71,7 +71,7 @@ import numpy as np
 import scipy.linalg
 
 from ._kernels_lti import chunks, free_corrections, modal_power_into
-from ._validation import require_array, require_choice, require_positive
+from ._validation import readonly_view, require_array, require_choice, require_positive
 
 __all__ = [
     "DiscreteFOH",
@@ -764,8 +764,7 @@ def _plan(disc: DiscreteFOH, u, x0, method: str, max_cond: float) -> _Plan:
     if not np.isfinite(np.sum(u)) and not np.all(np.isfinite(u)):
         k = int(np.argwhere(~np.isfinite(u))[0, 0])
         raise ValueError(f"u must be finite, but row {k} is {u[k]!r}")
-    u = np.ascontiguousarray(u).view()
-    u.setflags(write=False)  # one kernel signature whatever the caller's flags
+    u = readonly_view(u)  # one kernel signature whatever the caller's flags
     if x0 is None:
         x0 = np.zeros(n)
     else:

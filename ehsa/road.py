@@ -50,6 +50,7 @@ import scipy.fft
 from ._kernels_road import interp_axles, interp_uniform, max_step, ou_recursion
 from ._validation import (
     float_array,
+    readonly_view,
     require_choice,
     require_finite,
     require_increasing,
@@ -947,8 +948,7 @@ def _wheel_inputs(time, position, speed, *, road_class="C", seed=0, wheel_input=
 
 def _physical_inputs(pos, rc, seed, wheelbase, band, waviness, amplitudes, out=None):
     require_choice("amplitudes", amplitudes, AMPLITUDE_MODES)
-    pos = np.ascontiguousarray(pos, dtype=float).view()
-    pos.setflags(write=False)  # whatever the caller's flags: one signature of the kernels below
+    pos = readonly_view(pos)  # whatever the caller's flags: one signature of the kernels below
     limit = 0.5 / band.n_max
     if max_step(pos) > limit:
         step = np.diff(pos)

@@ -50,7 +50,7 @@ from . import lti
 from ._kernels_lti import chunk_ends
 from ._kernels_simulation import LANES, LAYOUT, PASS_OUTPUTS, PASS_PRODUCTS, streaming_pass, superposed_pass, \
     trajectory_pass
-from ._validation import require_bool, require_choice, require_rate
+from ._validation import readonly_view, require_bool, require_choice, require_rate
 from .cycles import MOVING_SPEED, _grid_kinematics_into, time_grid
 from .model import Model, _seat_weights, assemble
 from .metrics import AccelerationSums, RideRecord, discrete_weighting, ride_metrics as _ride_metrics
@@ -661,8 +661,7 @@ class _PassSpec:
         x = np.ascontiguousarray(x, dtype=float)
         # read-only, as the streaming pass's inputs (ehsa.lti's plan): one signature of trajectory_pass and of its
         # callees for both, which the warm-up's streaming group compiles first
-        u = np.ascontiguousarray(u, dtype=float).view()
-        u.setflags(write=False)
+        u = readonly_view(u)
         args = self._args(x0)
         raw = trajectory_pass(x, u, weight, *args)
         ends = [trajectory_pass(x[k : k + 1], u[k : k + 1], weight[k : k + 1], *args) for k in (0, x.shape[0] - 1)]
