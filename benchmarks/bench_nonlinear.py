@@ -12,6 +12,11 @@ sample rate. In one run of this script it times
 * the same run with the design's resistor (the exact LTI path), for the
   ratio;
 * the compiled integrator alone (``ehsa.nonlinear.propagate``), its CPU time;
+* ``ehsa.simulate`` with each controlled load of the book's chapter "Real
+  loads and control" (``ehsa.load_study.load_variants``: skyhook,
+  groundhook, hybrid; 0–1000 Ω, 1500 N·s/m) in place of the rectifiers —
+  median of ``--control-runs`` runs — and its active-set iterations per
+  step (the sub-steps' included);
 * ``scipy.integrate.solve_ivp`` (LSODA, rtol 1e-9, every switch of every
   bridge located as an event) on a slice of the same run (``--slice``
   seconds from ``--start``, started from our state there), scaled linearly
@@ -26,6 +31,7 @@ equations written by hand. It prints a table of medians and ratios. Numba
 compiles on the first call; that call is excluded. Usage::
 
     python benchmarks/bench_nonlinear.py [--runs 7] [--slice 2] [--start 1200] [--designs ball_screw,rack_pinion,cable_drive]
+                                         [--controllers skyhook,groundhook,hybrid] [--control-runs 3]
 """
 
 from __future__ import annotations
@@ -46,6 +52,7 @@ import scipy.integrate
 from ehsa import nonlinear
 from ehsa.cycles import load_cycle
 from ehsa.harvesters import PAPER_DESIGNS
+from ehsa.load_study import load_variants
 from ehsa.lti import max_relative_deviation
 from ehsa.loads import RectifierBattery
 from ehsa.simulation import DEFAULT_SAMPLE_RATE, simulate
@@ -159,6 +166,9 @@ def main(argv=None) -> int:
     ap.add_argument("--slice", type=float, default=2.0, help="seconds of the run integrated by solve_ivp")
     ap.add_argument("--start", type=float, default=1200.0, help="where the slice starts, s into the cycle (86 km/h)")
     ap.add_argument("--designs", default="ball_screw,rack_pinion,cable_drive")
+    ap.add_argument("--controllers", default="skyhook,groundhook,hybrid",
+                    help="controlled loads to time in place of the rectifiers ('' for none)")
+    ap.add_argument("--control-runs", type=int, default=3, help="timed runs per controlled load")
     args = ap.parse_args(argv)
     cyc = load_cycle("wltc_class3b")
     fs = DEFAULT_SAMPLE_RATE
@@ -219,6 +229,12 @@ def main(argv=None) -> int:
             "harvested, resistors (W)": float(r_lti.mean_powers()["harvested"].sum()),
             "conduction fraction": float(r.conduction_fraction().mean()),
         })
+        controllers = [c for c in args.controllers.split(",") if c]
+        variants = load_variants(design, controllers=controllers)
+        for c in controllers:
+            t_c, _, r_c = timed(lambda: simulate(TWIZY_45, variants[c], cyc), args.control_runs)
+            rows[-1][f"simulate, {c} (s)"] = t_c
+            rows[-1][f"{c}: active-set iterations per step"] = r_c.meta["active_set_iterations"] / (u.shape[0] - 1)
     table = pd.DataFrame(rows).set_index("design").T
     with pd.option_context("display.float_format", "{:.4g}".format, "display.width", 200,
                            "display.max_columns", None):
