@@ -1085,8 +1085,7 @@ def _run_scaled(prep: _Prepared, drive: _Drive, u_a: np.ndarray, scales, labels,
             cpeaks[c],
         ])
         audit = np.concatenate([scale**2 * rw[0] + scale * rw[1], [scale * ain[0] + ain[1]]])
-        uc = scale * u_r[[0, N - 1]] + u_a[[0, N - 1]]
-        uc.setflags(write=False)  # as over_states' inputs: one signature of trajectory_pass
+        uc = readonly_view(scale * u_r[[0, N - 1]] + u_a[[0, N - 1]])  # as over_states' inputs: one signature
         xc = scale * rows_r + rows_a
         run_args = (*args[:6], s0[c], *args[7:])
         ends = [trajectory_pass(xc[k : k + 1], uc[k : k + 1], weight[i : i + 1], *run_args)
