@@ -112,12 +112,16 @@ def _invert(K, Kinv, na):
 
 
 @numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
-def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val, yp, pcoef,
-                 p):
+def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, PzT, PuT, yp, pcoef, p):
     """The power terms of :data:`SUMMARY_TERMS` at one point (``p[t * nc + j]``), as :func:`summary_pass` forms them.
 
     ``zb`` receives the augmented state ``[x, g, aux]`` (a controlled load's
-    resistance ``dR + R_ref``), ``yp`` the rows of :data:`SUMMARY_OUTPUTS`.
+    resistance ``dR + R_ref``), ``yp`` the rows of :data:`SUMMARY_OUTPUTS`:
+    ``PzT`` (nz, npr) and ``PuT`` (m, npr) are their matrices over ``zb`` and
+    the inputs, transposed, so that all rows accumulate at once along
+    contiguous memory. Each row's sum runs over the columns in order, as over
+    its nonzero entries (a zero entry adds an exact zero: the sum starts at
+    +0.0 and the states are finite).
     """
     for i in range(n):
         zb[i] = x[i]
@@ -126,13 +130,27 @@ def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, pz_ptr, pz_idx, pz_val
     for e in range(el_aux.shape[0]):
         if el_aux[e] >= 0:
             zb[el_aux[e]] = dR[e] + el_par[e, 2]
-    for q in range(pz_ptr.shape[0] - 1):
-        acc = 0.0
-        for t in range(pz_ptr[q], pz_ptr[q + 1]):
-            acc += pz_val[t] * zb[pz_idx[t]]
-        for t in range(pu_ptr[q], pu_ptr[q + 1]):
-            acc += pu_val[t] * uu[pu_idx[t]]
-        yp[q] = acc
+    npr = PzT.shape[1]
+    nz = PzT.shape[0]
+    for q in range(npr):
+        yp[q] = 0.0
+    s4 = nz - nz % 4
+    for s in range(0, s4, 4):
+        za = zb[s]
+        zc = zb[s + 1]
+        zd = zb[s + 2]
+        ze = zb[s + 3]
+        for q in range(npr):
+            yp[q] = ((((yp[q] + PzT[s, q] * za) + PzT[s + 1, q] * zc) + PzT[s + 2, q] * zd)
+                     + PzT[s + 3, q] * ze)
+    for s in range(s4, nz):
+        za = zb[s]
+        for q in range(npr):
+            yp[q] += PzT[s, q] * za
+    for c in range(PuT.shape[0]):
+        uc = uu[c]
+        for q in range(npr):
+            yp[q] += PuT[c, q] * uc
     nc = pcoef.shape[0]
     for j in range(nc):
         i = yp[j]
@@ -176,7 +194,7 @@ def _row(ptr, idx, val, q, x, g, n):
 @numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, su_idx, su_val, Gy, u, x0,
               g0, mode0, el_kind, el_ch, el_y, el_par, el_aux, out, modes, stats, nsub, rect_bit, pz_ptr, pz_idx,
-              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sim_idx, sr_ptr, sr_idx, sr_val, sim_corner,
+              pz_val, pu_ptr, pu_idx, pu_val, pcoef, dt, weight, sr_ptr, sr_idx, sr_val, sim_corner,
               ctrl_unit, el_sub, mom, mom_el, mom_par, mom_au):
     """Propagate the nonlinear model over ``u`` (N, m) from ``x0``.
 
@@ -227,9 +245,9 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     power terms that follow the current (``harvested``, ``battery_stored``,
     ``copper_loss``, ``diode_loss``, the ``(k_f - k_e) i v_d`` part of
     ``mechanical_loss``) at the corners ``sim_corner`` are integrated by
-    Simpson's rule: the midpoint state from the half-step tables (only the
-    states ``sim_idx`` that the rows ``sr_*`` read: the current, then the
-    drive velocity, per corner), the channels as the step holds them.
+    Simpson's rule: the midpoint state from the half-step tables, the
+    channels as the step holds them, and from it the rows ``sr_*`` (the
+    current, then the drive velocity, per corner).
 
     Over a (sub-)step in which a controlled load with inductance (``mom_el[e]``
     its row block, ``mom_par[e]`` its inductance, EMF constant and corner) is
@@ -309,6 +327,13 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
     nt = 10
     npr = pz_ptr.shape[0] - 1
     yp = np.zeros(npr)
+    PzT = np.zeros((nz, npr))  # the power terms' output rows, dense and transposed (see _power_terms)
+    PuT = np.zeros((m, npr))
+    for q in range(npr):
+        for t in range(pz_ptr[q], pz_ptr[q + 1]):
+            PzT[pz_idx[t], q] = pz_val[t]
+        for t in range(pu_ptr[q], pu_ptr[q + 1]):
+            PuT[pu_idx[t], q] = pu_val[t]
     p_st = np.zeros(nt * nc)
     p_a = np.zeros(nt * nc)
     p_b = np.zeros(nt * nc)
@@ -375,8 +400,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
             while True:
                 nstep = nsub if fine else 1
                 if fine:  # the power terms at the step's start (its sample)
-                    _power_terms(x, g, dR, el_aux, el_par, u[k], n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx,
-                                 pu_val, yp, pcoef, p_st)
+                    _power_terms(x, g, dR, el_aux, el_par, u[k], n, ng, zb, PzT, PuT, yp, pcoef, p_st)
                     for rr in range(nt * nc):
                         p_a[rr] = p_st[rr]
                         fine_int[rr] = 0.0
@@ -444,7 +468,18 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                     ubc = ub[c]
                                     for i in range(n):
                                         xh[i] += G0_[c, i] * uac + G1_[c, i] * ubc
-                            for s in range(n):
+                            # four rows of the step matrix per pass (xh[i] stays in a register across them;
+                            # each element's sum runs in the same order as one row per pass)
+                            s4 = n - n % 4
+                            for s in range(0, s4, 4):
+                                xa = x[s]
+                                xb = x[s + 1]
+                                xc = x[s + 2]
+                                xd = x[s + 3]
+                                for i in range(n):
+                                    xh[i] = ((((xh[i] + P_[s, i] * xa) + P_[s + 1, i] * xb) + P_[s + 2, i] * xc)
+                                             + P_[s + 3, i] * xd)
+                            for s in range(s4, n):
                                 xs = x[s]
                                 for i in range(n):
                                     xh[i] += P_[s, i] * xs
@@ -782,8 +817,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                 pend[j] += dh
                                 pend[4 * nc + j] += dmk
                     if fine:  # the trapezoid of the power terms over the sub-step
-                        _power_terms(x, g, dR, el_aux, el_par, ub, n, ng, zb, pz_ptr, pz_idx, pz_val, pu_ptr,
-                                     pu_idx, pu_val, yp, pcoef, p_b)
+                        _power_terms(x, g, dR, el_aux, el_par, ub, n, ng, zb, PzT, PuT, yp, pcoef, p_b)
                         for rr in range(nt * nc):
                             fine_int[rr] += 0.5 * h_s * (p_a[rr] + p_b[rr])
                             p_a[rr] = p_b[rr]
@@ -832,16 +866,33 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                 G1s = G1T[tix + 2 * T]
                                 W0s = W0T[tix + 2 * T]
                                 Wes = WendT[tix + 2 * T]
-                                for ii in range(sim_idx.shape[0]):
-                                    i = sim_idx[ii]
-                                    acc = 0.0
-                                    for c in range(m):
-                                        acc += G0s[c, i] * u[k, c] + G1s[c, i] * ua[c]
-                                    for s in range(n):
-                                        acc += Ps[s, i] * x_st[s]
-                                    for c in range(ng):
-                                        acc += W0s[c, i] * gs[c] + Wes[c, i] * gm[c]
-                                    xm[i] = acc
+                                # along the states, as the step's prediction (every state: vectorized, this is
+                                # cheaper than the few that the rows read)
+                                for i in range(n):
+                                    xm[i] = 0.0
+                                for c in range(m):
+                                    uk = u[k, c]
+                                    uac = ua[c]
+                                    for i in range(n):
+                                        xm[i] += G0s[c, i] * uk + G1s[c, i] * uac
+                                s4 = n - n % 4
+                                for s in range(0, s4, 4):
+                                    xa = x_st[s]
+                                    xb = x_st[s + 1]
+                                    xc = x_st[s + 2]
+                                    xd = x_st[s + 3]
+                                    for i in range(n):
+                                        xm[i] = ((((xm[i] + Ps[s, i] * xa) + Ps[s + 1, i] * xb) + Ps[s + 2, i] * xc)
+                                                 + Ps[s + 3, i] * xd)
+                                for s in range(s4, n):
+                                    xs = x_st[s]
+                                    for i in range(n):
+                                        xm[i] += Ps[s, i] * xs
+                                for c in range(ng):
+                                    gsc = gs[c]
+                                    gmc = gm[c]
+                                    for i in range(n):
+                                        xm[i] += W0s[c, i] * gsc + Wes[c, i] * gmc
                                 for e in range(rect_bit.shape[0]):  # a bridge blocked throughout reads its open-circuit voltage
                                     if rect_bit[e] != 0 and mode[e] == 0 and (smask & rect_bit[e]) != 0:
                                         q = el_y[e, 1]

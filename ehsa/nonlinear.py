@@ -479,8 +479,8 @@ class NonlinearModel:
         pc, pd, coef, _ = _power_rows(self)
         pz_ptr, pz_idx, pz_val = _csr(pc)
         pu_ptr, pu_idx, pu_val = _csr(pd)
-        # Simpson's rows (ehsa._kernels_nonlinear._simpson): the current and the drive velocity per corner, the
-        # states they and the open-circuit voltages read, the corners with a threshold bridge
+        # Simpson's rule's rows (ehsa._kernels_nonlinear.integrate): the current and the drive velocity per corner,
+        # and the corners with a threshold bridge
         nc = len(self.corners)
         outs = list(_k.SUMMARY_OUTPUTS)
         # (and the drive acceleration, for the controlled loads' exact booking, with its input rows mom_au)
@@ -489,9 +489,6 @@ class NonlinearModel:
         assert not sr[:, n + ng :].any() and not pd[blk("current")].any() and not pd[blk("drive_velocity")].any()
         mom_au = np.ascontiguousarray(pd[blk("drive_acceleration")])
         sr_ptr, sr_idx, sr_val = _csr(sr)
-        used = set(int(c) for c in np.nonzero(sr[: 2 * nc, :n].any(axis=0))[0])
-        for e in rect:
-            used |= set(int(c) for c in np.nonzero(Sx[t["el_y"][e, 1]])[0])
         sim_corner = np.zeros(nc, dtype=np.int64)
         for j, nli in enumerate(self.nonlinear_info):
             ld = nli["load"]
@@ -521,7 +518,7 @@ class NonlinearModel:
             ctrl_unit=ctrl_unit,
             power_rows=(pz_ptr, pz_idx, pz_val, pu_ptr, pu_idx, pu_val),
             pcoef=coef,
-            simpson=(np.array(sorted(used), dtype=np.int64), sr_ptr, sr_idx, sr_val, sim_corner),
+            simpson=(sr_ptr, sr_idx, sr_val, sim_corner),
         )
         self._cache[key] = tabs
         return tabs
