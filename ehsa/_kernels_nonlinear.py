@@ -112,6 +112,28 @@ def _invert(K, Kinv, na):
 
 
 @numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
+def _add_rows(acc, MT, x, nr, na):
+    """``acc[i] += sum_s MT[s, i] x[s]`` for ``i < na``, over the rows ``s < nr`` of ``MT`` in ascending order.
+
+    Four rows per pass along ``acc`` (each element stays in a register across
+    them), each element's sum in the same order and with the same fused
+    multiply-adds as one row per pass.
+    """
+    s4 = nr - nr % 4
+    for s in range(0, s4, 4):
+        xa = x[s]
+        xb = x[s + 1]
+        xc = x[s + 2]
+        xd = x[s + 3]
+        for i in range(na):
+            acc[i] = (((acc[i] + MT[s, i] * xa) + MT[s + 1, i] * xb) + MT[s + 2, i] * xc) + MT[s + 3, i] * xd
+    for s in range(s4, nr):
+        xs = x[s]
+        for i in range(na):
+            acc[i] += MT[s, i] * xs
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, PzT, PuT, yp, pcoef, p):
     """The power terms of :data:`SUMMARY_TERMS` at one point (``p[t * nc + j]``), as :func:`summary_pass` forms them.
 
@@ -134,19 +156,7 @@ def _power_terms(x, g, dR, el_aux, el_par, uu, n, ng, zb, PzT, PuT, yp, pcoef, p
     nz = PzT.shape[0]
     for q in range(npr):
         yp[q] = 0.0
-    s4 = nz - nz % 4
-    for s in range(0, s4, 4):
-        za = zb[s]
-        zc = zb[s + 1]
-        zd = zb[s + 2]
-        ze = zb[s + 3]
-        for q in range(npr):
-            yp[q] = ((((yp[q] + PzT[s, q] * za) + PzT[s + 1, q] * zc) + PzT[s + 2, q] * zd)
-                     + PzT[s + 3, q] * ze)
-    for s in range(s4, nz):
-        za = zb[s]
-        for q in range(npr):
-            yp[q] += PzT[s, q] * za
+    _add_rows(yp, PzT, zb, nz, npr)
     for c in range(PuT.shape[0]):
         uc = uu[c]
         for q in range(npr):
@@ -468,21 +478,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                     ubc = ub[c]
                                     for i in range(n):
                                         xh[i] += G0_[c, i] * uac + G1_[c, i] * ubc
-                            # four rows of the step matrix per pass (xh[i] stays in a register across them;
-                            # each element's sum runs in the same order as one row per pass)
-                            s4 = n - n % 4
-                            for s in range(0, s4, 4):
-                                xa = x[s]
-                                xb = x[s + 1]
-                                xc = x[s + 2]
-                                xd = x[s + 3]
-                                for i in range(n):
-                                    xh[i] = ((((xh[i] + P_[s, i] * xa) + P_[s + 1, i] * xb) + P_[s + 2, i] * xc)
-                                             + P_[s + 3, i] * xd)
-                            for s in range(s4, n):
-                                xs = x[s]
-                                for i in range(n):
-                                    xh[i] += P_[s, i] * xs
+                            _add_rows(xh, P_, x, n, n)
                             for c in range(ng):
                                 gc = gs[c]
                                 if gc != 0.0:
@@ -875,19 +871,7 @@ def integrate(PhiT, G0T, G1T, W0T, WendT, foh, sx_ptr, sx_idx, sx_val, su_ptr, s
                                     uac = ua[c]
                                     for i in range(n):
                                         xm[i] += G0s[c, i] * uk + G1s[c, i] * uac
-                                s4 = n - n % 4
-                                for s in range(0, s4, 4):
-                                    xa = x_st[s]
-                                    xb = x_st[s + 1]
-                                    xc = x_st[s + 2]
-                                    xd = x_st[s + 3]
-                                    for i in range(n):
-                                        xm[i] = ((((xm[i] + Ps[s, i] * xa) + Ps[s + 1, i] * xb) + Ps[s + 2, i] * xc)
-                                                 + Ps[s + 3, i] * xd)
-                                for s in range(s4, n):
-                                    xs = x_st[s]
-                                    for i in range(n):
-                                        xm[i] += Ps[s, i] * xs
+                                _add_rows(xm, Ps, x_st, n, n)
                                 for c in range(ng):
                                     gsc = gs[c]
                                     gmc = gm[c]
