@@ -40,10 +40,11 @@ import pandas as pd
 
 __all__ = ["KERNEL_GROUPS", "warm_up", "warm_up_all"]
 
-#: The groups of :func:`warm_up`, the longest to compile first. Each compiles in up to two minutes on an empty
-#: cache; groups warmed up side by side compile different kernels. The case study needs all but ``"sweep"``,
-#: which a sweep (``config/sweep.yaml``) adds.
-KERNEL_GROUPS = ("streaming", "sweep", "nonlinear", "states")
+#: The groups of :func:`warm_up`, in the order :func:`warm_up_all` starts them: the longest to compile first
+#: (the nonlinear integrator), and ``"sweep"`` after ``"streaming"``, whose kernels it mostly shares and then
+#: loads from the cache instead of compiling them beside it. Each compiles in up to two minutes on an empty
+#: cache. The case study needs all but ``"sweep"``, which a sweep (``config/sweep.yaml``) adds.
+KERNEL_GROUPS = ("nonlinear", "streaming", "sweep", "states")
 
 
 
@@ -205,7 +206,7 @@ def warm_up_all(processes: int = 2, groups=KERNEL_GROUPS, *, log_dir=None) -> di
 
     Each process runs ``python -m ehsa.warmup GROUP`` with one numba,
     OpenMP and BLAS thread (as the workflow's jobs run), the groups started
-    in the order given (:data:`KERNEL_GROUPS`: the longest first).
+    in the order given (:data:`KERNEL_GROUPS`'s, by default).
 
     Parameters
     ----------
