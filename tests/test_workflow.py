@@ -200,8 +200,12 @@ def test_a_bad_config_stops_the_command_before_any_job_naming_the_key(tmp_path):
 
 @pytest.mark.parametrize("extra", [[], ["--configfile", str(TEST_CONFIG)]], ids=["case-study", "test"])
 def test_dry_run_plans_the_whole_study(extra):
-    result = snakemake("--dry-run", *extra)
+    # --forceall: every job, whatever results/ this checkout holds (the case study's plan is the one that other
+    # tests read, run once)
+    result = planned("--dry-run", "--forceall", *extra)
     assert result.returncode == 0, result.stdout + result.stderr
+    jobs = planned_jobs(result.stdout)
+    assert jobs.get("book") == 1 and jobs.get("all") == 1, result.stdout[-3000:]
 
 
 def test_lint_is_clean():
