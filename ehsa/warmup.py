@@ -206,7 +206,7 @@ def warm_up_all(processes: int = 2, groups=KERNEL_GROUPS, *, log_dir=None) -> di
 
     Each process runs ``python -m ehsa.warmup GROUP`` with one numba,
     OpenMP and BLAS thread (as the workflow's jobs run), the groups started
-    in the order given (:data:`KERNEL_GROUPS`'s, by default).
+    in the order given (by default, that of :data:`KERNEL_GROUPS`).
 
     Parameters
     ----------

@@ -57,8 +57,8 @@ with tempfile.TemporaryDirectory() as ipython_dir:
         timeout=snakemake.params.timeout,
         record_timing=False,
         resources={"metadata": {"path": os.getcwd()}},
-        # every cell's outputs are in by then, and no chapter has an atexit hook: ended at once, not after
-        # the graceful shutdown's wait (0.8 s a notebook here, against 0.1 s)
+        # every cell's outputs are in by then, and no chapter has an atexit hook: the kernel is ended at once,
+        # without the graceful shutdown's wait (its cost: benchmarks/README.md, CI)
         shutdown_kernel="immediate",
     )
     client.execute()
