@@ -42,8 +42,8 @@ __all__ = ["KERNEL_GROUPS", "warm_up", "warm_up_all"]
 
 #: The groups of :func:`warm_up`, in the order :func:`warm_up_all` starts them. The longest to compile (the
 #: nonlinear integrator) comes first, and ``"sweep"`` after ``"streaming"``, whose kernels it mostly shares and
-#: then loads from the cache instead of compiling them beside it. Each compiles in up to two minutes on an empty
-#: cache. The case study needs all but ``"sweep"``, which a sweep (``config/sweep.yaml``) adds.
+#: then loads from the cache instead of compiling them beside it (``benchmarks/README.md`` gives their compile
+#: times). The case study needs all but ``"sweep"``, which a sweep (``config/sweep.yaml``) adds.
 KERNEL_GROUPS = ("nonlinear", "streaming", "sweep", "states")
 
 
