@@ -185,9 +185,22 @@ def expected_products(cov, corner: str) -> np.ndarray:
         stationary outputs, as :meth:`ehsa.spectral.SpectralModel.covariance`
         returns them); products flagged ``stationary_zero`` are 0 and need
         no entry.
+
+    Raises
+    ------
+    KeyError
+        An output that a product needs is not in ``cov``.
+    ValueError
+        ``cov``'s index or columns repeat a label.
     """
+    if not (cov.index.is_unique and cov.columns.is_unique):
+        raise ValueError("cov: its index and columns must not repeat a label")
+    # the entries by position (each E[y_a y_b] the float cov.loc[a, b] gives, without pandas' indexing per entry)
+    values = cov.to_numpy()
+    row = {label: i for i, label in enumerate(cov.index)}
+    col = {label: j for j, label in enumerate(cov.columns)}
     out = np.zeros(len(PRODUCTS))
     for k, pairs in enumerate(product_pairs(corner)):
         if pairs:
-            out[k] = sum(w * cov.loc[a, b] for a, b, w in pairs)
+            out[k] = sum(w * values[row[a], col[b]] for a, b, w in pairs)
     return out
