@@ -128,8 +128,12 @@ class SpectralModel:
         df = np.diff(f)
         w[0], w[-1] = 0.5 * df[0], 0.5 * df[-1]
         w[1:-1] = 0.5 * (df[:-1] + df[1:])
-        hs = np.matmul(h, s) * w[:, None, None]
-        cov = np.tensordot(hs, h.conj(), axes=([0, 2], [0, 2])).real
+        hs = np.matmul(h, s)
+        hs *= w[:, None, None]
+        # np.tensordot(hs, h.conj(), axes=([0, 2], [0, 2])): the same product of the same two matrices, with the
+        # conjugate written once in the layout the product reads (tensordot copies it twice)
+        hc = np.conjugate(h.transpose(0, 2, 1), out=np.empty((n_freq, nr, p), dtype=h.dtype))
+        cov = np.dot(hs.transpose(1, 0, 2).reshape(p, n_freq * nr), hc.reshape(n_freq * nr, p)).real
         return pd.DataFrame(cov, index=self.labels, columns=self.labels)
 
     def product_expectations(self, speeds, *, wheel_input="physical", road_class="C", band=None, n_freq=2000,
