@@ -336,14 +336,17 @@ def _targets(args, cycle, design, kw, spec) -> pd.DataFrame:
              ratio=np.nan, limit=100.0),
         dict(target="spectral: cycle average / constant speed (worst design)", value=worst_spectral, unit="x",
              ratio=worst_spectral, limit=3.0),
+        dict(target="spectral: one constant-speed estimate (slowest design)",
+             value=float(spec["constant_speed_ms"].max()), unit="ms", ratio=np.nan, limit=10.0),
     ]
     table = pd.DataFrame(rows)
     met = []
     for row in rows:
         if row["unit"] == "MB":
             met.append("met" if row["value"] >= row["limit"] else "NOT MET")
-        elif np.isfinite(row["limit"]):
-            met.append("met" if row["ratio"] <= row["limit"] else "NOT MET")
+        elif np.isfinite(row["limit"]):  # a ratio, or a time (ms) where no ratio applies
+            x = row["ratio"] if np.isfinite(row["ratio"]) else row["value"]
+            met.append("met" if x <= row["limit"] else "NOT MET")
         else:
             met.append("")
     table["status"] = met
