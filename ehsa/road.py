@@ -335,9 +335,14 @@ def temporal_psd(
     _check_band(band)
     v = require_nonnegative("speed", speed)
     f = _as_freq("f", f, allow_zero=True)
-    out = np.zeros_like(f)
     if v == 0.0:
-        return out
+        return np.zeros_like(f)
+    return _temporal_psd(f, v, rc, band, w)
+
+
+def _temporal_psd(f: np.ndarray, v: float, rc: RoadClass, band: RoadBand, w: float) -> np.ndarray:
+    """:func:`temporal_psd` without its checks, for callers that make them once: ``f`` (Hz) an array, ``v`` > 0 m/s."""
+    out = np.zeros_like(f)
     n = f / v
     inside = band.contains(n)
     out[inside] = rc.gd_n0 * (n[inside] / N0) ** (-w) / v

@@ -54,7 +54,7 @@ from ._kernels_spectral import physical_factors
 from .cycles import MOVING_SPEED
 from .model import Model, assemble
 from .powers import POWER_TERMS, PRODUCTS, coefficients, expected_products, product_pairs
-from .road import PAPER_DELAYS, RoadBand, temporal_psd, wheel_cross_spectrum
+from .road import PAPER_DELAYS, RoadBand, _check_band, _road_class_arg, _temporal_psd, wheel_cross_spectrum
 from .vehicle import FullCar
 
 __all__ = ["SpectralModel", "mean_powers_spectral", "cycle_mean_powers"]
@@ -193,6 +193,8 @@ class SpectralModel:
             h = self.frequency_response(f)
             alpha, beta = _physical_factors(h, ia, ib)
             wheelbase = self._wheelbase()
+            rc = _road_class_arg(road_class)  # temporal_psd's checks, once for every speed
+            _check_band(band)
             # per speed, the trapezoidal weights times the road's PSD over its band's edges and the grid between
             wr = np.zeros((vm.size, f.size))
             wc = np.zeros((vm.size, f.size), dtype=complex) if beta is not None else None  # with the delay's phase
@@ -204,7 +206,7 @@ class SpectralModel:
                 w = np.empty_like(fk)
                 w[0], w[-1] = 0.5 * df[0], 0.5 * df[-1]
                 w[1:-1] = 0.5 * (df[:-1] + df[1:])
-                g = w * temporal_psd(fk, speed, road_class, band)
+                g = w * _temporal_psd(fk, speed, rc, band, 2.0)
                 wr[k, idx] = g
                 if wc is not None:
                     wc[k, idx] = g * np.exp(2j * np.pi * fk * (wheelbase / speed))
