@@ -185,6 +185,10 @@ def expected_products(cov, corner: str) -> np.ndarray:
         stationary outputs, as :meth:`ehsa.spectral.SpectralModel.covariance`
         returns them); products flagged ``stationary_zero`` are 0 and need
         no entry.
+    corner : str
+        The corner's label, the suffix of its outputs' labels:
+        ``"FL"``, ``"FR"``, ``"RL"`` or ``"RR"`` (``current_FL``), ``"Q"``
+        for a quarter car.
 
     Raises
     ------
