@@ -11,7 +11,7 @@ CORNER = "FL"
 
 def _outputs(rng, n=4000):
     """Samples of every output the products read at ``CORNER`` (correlated: one random mixing of normals)."""
-    stems = sorted({stem for p in PRODUCTS for stem, _ in (*p.left, *p.right)})
+    stems = sorted({stem for p in PRODUCTS for stem in p.outputs})
     labels = [f"{stem}_{CORNER}" for stem in stems]
     y = rng.standard_normal((n, len(labels))) @ rng.standard_normal((len(labels), len(labels)))
     return pd.DataFrame(y, columns=labels)
